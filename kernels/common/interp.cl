@@ -1,0 +1,32 @@
+// common/interp.cl -- interpolation weights (docs/noise_spec.md sections 4 and 5).
+
+#include "common/types.cl"
+
+// Quintic fade 6t^5 - 15t^4 + 10t^3 (improved Perlin noise): C2, fade(0)=0, fade(1)=1.
+inline realv tl_fade5(realv t)
+{
+    return t * t * t * (t * (t * (real_t)6 - (real_t)15) + (real_t)10);
+}
+
+inline realv tl_lerp(realv a, realv b, realv t)
+{
+    return a + t * (b - a);
+}
+
+// Catmull-Rom (Keys, a = -0.5) weights of the taps at -1, 0, 1, 2 for a fraction t in [0, 1).
+// They sum to 1; sum |w| <= 1.25, with equality at t = 0.5 (the overshoot bound).
+inline void tl_catmull_rom(realv t, realv *wm, realv *w0, realv *w1, realv *w2)
+{
+    realv t2 = t * t;
+    *wm = (t * ((real_t)2 - t) - (real_t)1) * t * (real_t)0.5;
+    *w0 = (t2 * ((real_t)3 * t - (real_t)5) + (real_t)2) * (real_t)0.5;
+    *w1 = (t * ((real_t)4 - (real_t)3 * t) + (real_t)1) * t * (real_t)0.5;
+    *w2 = t2 * (t - (real_t)1) * (real_t)0.5;
+}
+
+// Hermite step between edge0 and edge1: 0 below, 1 above, 3t^2 - 2t^3 between.
+inline realv tl_smoothstep(realv edge0, realv edge1, realv x)
+{
+    realv t = fmin(fmax((x - edge0) / (edge1 - edge0), (real_t)0), (real_t)1);
+    return t * t * ((real_t)3 - (real_t)2 * t);
+}

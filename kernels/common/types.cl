@@ -1,0 +1,99 @@
+// common/types.cl -- the vector types every texlib field kernel is written in.
+//
+// texlib kernels evaluate TL_W pixels per work-item with explicit OpenCL vector types:
+// PoCL's implicit vectoriser does not vectorise noise code (see shared POCL_NOTES), so the
+// device functions take and return vectors. The program that includes this file defines:
+//   TL_W             pixels per work-item: 1, 2, 4, 8 or 16 (1 on most GPUs)
+//   TL_REAL_DOUBLE   1: field values are double (precision="float64"); 0: float
+//   TL_COORD_DOUBLE  1: coordinates and lattice positions are double (fp64 devices), so a
+//                    lattice position of 1e9 keeps its fraction (DESIGN decision 3); 0: float
+//   TL_FAST          1: native_* transcendental functions (precision="fast")
+// Names: realv/real_t are field values, coordv/coord_t coordinates, uintv hashes; *maskv are
+// the integer vectors that comparisons of those types yield (what select() wants).
+
+#if TL_REAL_DOUBLE || TL_COORD_DOUBLE
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#endif
+
+#define TL_CAT_(a, b) a##b
+#define TL_CAT(a, b) TL_CAT_(a, b)
+
+#if TL_W == 1
+#define TL_V(t) t
+#define TL_IOTA 0
+#elif TL_W == 2
+#define TL_V(t) TL_CAT(t, 2)
+#define TL_IOTA ((int2)(0, 1))
+#elif TL_W == 4
+#define TL_V(t) TL_CAT(t, 4)
+#define TL_IOTA ((int4)(0, 1, 2, 3))
+#elif TL_W == 8
+#define TL_V(t) TL_CAT(t, 8)
+#define TL_IOTA ((int8)(0, 1, 2, 3, 4, 5, 6, 7))
+#elif TL_W == 16
+#define TL_V(t) TL_CAT(t, 16)
+#define TL_IOTA ((int16)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15))
+#else
+#error "TL_W must be 1, 2, 4, 8 or 16"
+#endif
+
+// Element-wise conversion of a vector (or scalar when TL_W == 1) to element type t.
+#define TL_CONVERT(t, x) TL_CAT(convert_, TL_V(t))(x)
+#define TL_CONVERT_SAT(t, x) TL_CAT(TL_CAT(convert_, TL_V(t)), _sat)(x)
+
+typedef TL_V(float) floatv;
+typedef TL_V(int) intv;
+typedef TL_V(uint) uintv;
+typedef TL_V(long) longv;
+
+#if TL_REAL_DOUBLE
+typedef double real_t;
+typedef TL_V(double) realv;
+typedef TL_V(long) rmaskv;
+#define TL_REAL(x) TL_CONVERT(double, x)
+#define TL_RMASK(m) TL_CONVERT(long, m)
+#else
+typedef float real_t;
+typedef floatv realv;
+typedef intv rmaskv;
+#define TL_REAL(x) TL_CONVERT(float, x)
+#define TL_RMASK(m) (m)
+#endif
+
+#if TL_COORD_DOUBLE
+typedef double coord_t;
+typedef TL_V(double) coordv;
+typedef TL_V(long) cmaskv;
+#define TL_COORD(x) TL_CONVERT(double, x)
+#define TL_CMASK(m) TL_CONVERT(long, m)
+#else
+typedef float coord_t;
+typedef floatv coordv;
+typedef intv cmaskv;
+#define TL_COORD(x) TL_CONVERT(float, x)
+#define TL_CMASK(m) (m)
+#endif
+
+// select(a, b, m): b where m is set. Scalar comparisons yield int (0/1), which select() cannot
+// pair with double, so the scalar build uses the conditional operator instead.
+#if TL_W == 1
+#define TL_SELECT(a, b, m) ((m) ? (b) : (a))
+#else
+#define TL_SELECT(a, b, m) select((a), (b), (m))
+#endif
+
+#if TL_FAST && !TL_REAL_DOUBLE
+#define TL_SIN native_sin
+#define TL_COS native_cos
+#define TL_TAN native_tan
+#define TL_SQRT native_sqrt
+#define TL_EXP native_exp
+#define TL_LOG native_log
+#else
+#define TL_SIN sin
+#define TL_COS cos
+#define TL_TAN tan
+#define TL_SQRT sqrt
+#define TL_EXP exp
+#define TL_LOG log
+#endif

@@ -1,0 +1,69 @@
+// field/entry.cl -- the two entry points of every generated field program.
+//
+// texlib/codegen.py writes, before including this file, the function
+//   void tl_field(coordv x, coordv y, __global const coord_t *P, __global const uint *U,
+//                 realv *out)        // out[TL_CHANNELS]
+// that evaluates the fused graph at TL_W sample points, and defines TL_CHANNELS and tl_out_t
+// (float or double, also named by the macro TL_OUT_T). P holds the graph's numbers (scales, gains, constants), U its integers
+// (seeds, octave counts): they are arguments, so a new value never needs a rebuild.
+//
+// field_grid: one work-item per TL_W consecutive pixels of a row (row-major output,
+//   interleaved channels). Pixel centres follow texlib/_grid.py:
+//   x = x0 + (gx + c + 0.5) dx, y = y0 + (gy + r + 0.5) dy, the integer offsets exact.
+// field_points: one work-item per TL_W points of the coordinate arrays (length padded to a
+//   multiple of TL_W by the host).
+
+#if TL_W == 1
+#define TL_VLOAD(p) (*(p))
+#define TL_VSTORE(v, p) (*(p) = (v))
+#else
+#define TL_VLOAD(p) TL_CAT(vload, TL_W)(0, (p))
+#define TL_VSTORE(v, p) TL_CAT(vstore, TL_W)((v), 0, (p))
+#endif
+#define TL_OUT(v) TL_CONVERT(TL_OUT_T, v)
+
+// Store the TL_W pixels starting at index `first` (count `valid` <= TL_W of them).
+inline void _tl_store(__global tl_out_t *out, long first, int valid, realv *v)
+{
+#if TL_CHANNELS == 1
+    if (valid == TL_W) {
+        TL_VSTORE(TL_OUT(v[0]), out + first);
+        return;
+    }
+#endif
+    for (int k = 0; k < TL_CHANNELS; ++k) {
+        tl_out_t lanes[TL_W];
+        TL_VSTORE(TL_OUT(v[k]), lanes);
+        for (int i = 0; i < valid; ++i)
+            out[(first + i) * TL_CHANNELS + k] = lanes[i];
+    }
+}
+
+__kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
+                         const long gx, const long gy, const coord_t x0, const coord_t y0,
+                         const coord_t dx, const coord_t dy, __global const coord_t *P,
+                         __global const uint *U)
+{
+    const int r = get_global_id(1);
+    const int c0 = get_global_id(0) * TL_W;
+    if (r >= rows || c0 >= cols)
+        return;
+    const longv col = (long)c0 + gx + TL_CONVERT(long, TL_IOTA);
+    const coordv x = x0 + (TL_COORD(col) + (coord_t)0.5) * dx;
+    const coordv y = (coordv)(y0 + ((coord_t)(gy + r) + (coord_t)0.5) * dy);
+    realv v[TL_CHANNELS];
+    tl_field(x, y, P, U, v);
+    _tl_store(out, (long)r * cols + c0, min(TL_W, cols - c0), v);
+}
+
+__kernel void field_points(__global tl_out_t *out, const int n, __global const coord_t *xs,
+                           __global const coord_t *ys, __global const coord_t *P,
+                           __global const uint *U)
+{
+    const int i0 = get_global_id(0) * TL_W;
+    if (i0 >= n)
+        return;
+    realv v[TL_CHANNELS];
+    tl_field(TL_VLOAD(xs + i0), TL_VLOAD(ys + i0), P, U, v);
+    _tl_store(out, i0, TL_W, v);
+}

@@ -1,0 +1,93 @@
+// noise/gradient.cl -- improved Perlin gradient noise in 2D and 3D (digest section 3:
+// "10x10 Gradient (Perlin)", and the "noise(5x, 5y)" of the formula panels).
+//
+// Definition: docs/noise_spec.md section 4. Inputs are lattice positions (scale * at) in
+// coord_t; the split into cell and fraction is common/lattice.cl. Corner gradients come from
+// the top bits of hash2/hash3, blended with the quintic fade, so the noise is C2 and exactly 0
+// at lattice points.
+//   2D: 8 gradients of length sqrt(2), (+-1, +-1) and sqrt(2) (+-1, 0), sqrt(2) (0, +-1);
+//       |n| <= 1 (reached at cell centres when all four corner gradients point inward).
+//   3D: Perlin's 12 cube-edge gradients (16 with repeats); |n| <= 1 as measured (see
+//       texlib/noise.py for the measured extremes).
+// Precision: a float32 kernel matches the float64 reference to a few 1e-7 at any lattice
+// position representable in coord_t with fraction bits to spare (up to ~1e9 with fp64).
+
+#include "common/hash.cl"
+#include "common/interp.cl"
+#include "common/lattice.cl"
+
+// ---- public ---------------------------------------------------------------------------------
+
+realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period);
+realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period);
+
+// ---- private --------------------------------------------------------------------------------
+
+inline realv _tl_grad2(uintv h, realv fx, realv fy)
+{
+    uintv g = h >> 29;
+    rmaskv axis = TL_RMASK((g & 4u) != 0u);
+    rmaskv bit1 = TL_RMASK((g & 2u) != 0u);
+    realv a = TL_SELECT(fx, (real_t)1.41421356237309504880 * TL_SELECT(fx, fy, bit1), axis);
+    realv b = TL_SELECT(fy, (realv)((real_t)0), axis);
+    a = TL_SELECT(a, -a, TL_RMASK((g & 1u) != 0u));
+    b = TL_SELECT(b, -b, bit1);
+    return a + b;
+}
+
+inline realv _tl_grad3(uintv h, realv x, realv y, realv z)
+{
+    uintv g = h >> 28;
+    realv u = TL_SELECT(y, x, TL_RMASK(g < 8u));
+    realv v = TL_SELECT(TL_SELECT(z, x, TL_RMASK((g == 12u) | (g == 14u))), y,
+                        TL_RMASK(g < 4u));
+    u = TL_SELECT(u, -u, TL_RMASK((g & 1u) != 0u));
+    v = TL_SELECT(v, -v, TL_RMASK((g & 2u) != 0u));
+    return u + v;
+}
+
+// ---- implementation -------------------------------------------------------------------------
+
+realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period)
+{
+    uintv x0, x1, y0, y1;
+    realv fx, fy;
+    tl_lattice2(px, period, &x0, &x1, &fx);
+    tl_lattice2(py, period, &y0, &y1, &fy);
+    uint s = tl_hash_mix1(seed);
+    uintv hx0 = x0 * TL_PX, hx1 = x1 * TL_PX;
+    uintv hy0 = (y0 * TL_PY) ^ s, hy1 = (y1 * TL_PY) ^ s;
+    realv gx = fx - (real_t)1, gy = fy - (real_t)1;
+    realv d00 = _tl_grad2(tl_hash_mixv(hx0 ^ hy0), fx, fy);
+    realv d10 = _tl_grad2(tl_hash_mixv(hx1 ^ hy0), gx, fy);
+    realv d01 = _tl_grad2(tl_hash_mixv(hx0 ^ hy1), fx, gy);
+    realv d11 = _tl_grad2(tl_hash_mixv(hx1 ^ hy1), gx, gy);
+    realv u = tl_fade5(fx);
+    return tl_lerp(tl_lerp(d00, d10, u), tl_lerp(d01, d11, u), tl_fade5(fy));
+}
+
+realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
+{
+    uintv x0, x1, y0, y1, z0, z1;
+    realv fx, fy, fz;
+    tl_lattice2(px, period, &x0, &x1, &fx);
+    tl_lattice2(py, period, &y0, &y1, &fy);
+    tl_lattice2(pz, period, &z0, &z1, &fz);
+    uint s = tl_hash_mix1(seed);
+    uintv hx0 = x0 * TL_PX, hx1 = x1 * TL_PX;
+    uintv hy0 = y0 * TL_PY, hy1 = y1 * TL_PY;
+    uintv hz0 = (z0 * TL_PZ) ^ s, hz1 = (z1 * TL_PZ) ^ s;
+    realv gx = fx - (real_t)1, gy = fy - (real_t)1, gz = fz - (real_t)1;
+    realv u = tl_fade5(fx), v = tl_fade5(fy);
+    realv lo = tl_lerp(tl_lerp(_tl_grad3(tl_hash_mixv(hx0 ^ hy0 ^ hz0), fx, fy, fz),
+                               _tl_grad3(tl_hash_mixv(hx1 ^ hy0 ^ hz0), gx, fy, fz), u),
+                       tl_lerp(_tl_grad3(tl_hash_mixv(hx0 ^ hy1 ^ hz0), fx, gy, fz),
+                               _tl_grad3(tl_hash_mixv(hx1 ^ hy1 ^ hz0), gx, gy, fz), u),
+                       v);
+    realv hi = tl_lerp(tl_lerp(_tl_grad3(tl_hash_mixv(hx0 ^ hy0 ^ hz1), fx, fy, gz),
+                               _tl_grad3(tl_hash_mixv(hx1 ^ hy0 ^ hz1), gx, fy, gz), u),
+                       tl_lerp(_tl_grad3(tl_hash_mixv(hx0 ^ hy1 ^ hz1), fx, gy, gz),
+                               _tl_grad3(tl_hash_mixv(hx1 ^ hy1 ^ hz1), gx, gy, gz), u),
+                       v);
+    return tl_lerp(lo, hi, tl_fade5(fz));
+}

@@ -1,0 +1,112 @@
+// noise/value.cl -- value noise: hashed lattice values, interpolated (digest section 3:
+// "10x10 Bilinear", "10x10 Bicubic").
+//
+// Definition: docs/noise_spec.md section 5. Lattice value val(h) = (h >> 8) 2^-23 - 1 in
+// [-1, 1).
+//   linear: bilinear (trilinear in 3D) weights f, no fade: C0, exactly linear along lattice
+//           lines, output in [-1, 1).
+//   cubic:  Catmull-Rom (Keys a = -0.5) over the 4x4 (4x4x4) cells around p: C1 and
+//           interpolating. Its overshoot bound is 1.25 per axis (sum |w| at t = 0.5), so the sum
+//           is divided by 1.25^2 (1.25^3) and the output lies in [-1, 1].
+
+#include "common/hash.cl"
+#include "common/interp.cl"
+#include "common/lattice.cl"
+
+// ---- public ---------------------------------------------------------------------------------
+
+realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period);
+realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period);
+realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coord_t period);
+realv tl_value3_cubic(coordv px, coordv py, coordv pz, uint seed, coord_t period);
+
+// ---- private --------------------------------------------------------------------------------
+
+// One row of 4 taps along x: sum_i w_i val(hash(x_i, row)).
+inline realv _tl_cubic_row(uintv hm, uintv h0, uintv h1, uintv h2, uintv row, realv wm,
+                           realv w0, realv w1, realv w2)
+{
+    return wm * tl_hash_signed(tl_hash_mixv(hm ^ row)) +
+           w0 * tl_hash_signed(tl_hash_mixv(h0 ^ row)) +
+           w1 * tl_hash_signed(tl_hash_mixv(h1 ^ row)) +
+           w2 * tl_hash_signed(tl_hash_mixv(h2 ^ row));
+}
+
+// ---- implementation -------------------------------------------------------------------------
+
+realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period)
+{
+    uintv x0, x1, y0, y1;
+    realv fx, fy;
+    tl_lattice2(px, period, &x0, &x1, &fx);
+    tl_lattice2(py, period, &y0, &y1, &fy);
+    uint s = tl_hash_mix1(seed);
+    uintv hx0 = x0 * TL_PX, hx1 = x1 * TL_PX;
+    uintv hy0 = (y0 * TL_PY) ^ s, hy1 = (y1 * TL_PY) ^ s;
+    realv a = tl_lerp(tl_hash_signed(tl_hash_mixv(hx0 ^ hy0)),
+                      tl_hash_signed(tl_hash_mixv(hx1 ^ hy0)), fx);
+    realv b = tl_lerp(tl_hash_signed(tl_hash_mixv(hx0 ^ hy1)),
+                      tl_hash_signed(tl_hash_mixv(hx1 ^ hy1)), fx);
+    return tl_lerp(a, b, fy);
+}
+
+realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period)
+{
+    uintv xm, x0, x1, x2, ym, y0, y1, y2;
+    realv fx, fy, ax, a0, a1, a2, bm, b0, b1, b2;
+    tl_lattice4(px, period, &xm, &x0, &x1, &x2, &fx);
+    tl_lattice4(py, period, &ym, &y0, &y1, &y2, &fy);
+    tl_catmull_rom(fx, &ax, &a0, &a1, &a2);
+    tl_catmull_rom(fy, &bm, &b0, &b1, &b2);
+    uint s = tl_hash_mix1(seed);
+    uintv hm = xm * TL_PX, h0 = x0 * TL_PX, h1 = x1 * TL_PX, h2 = x2 * TL_PX;
+    realv sum = bm * _tl_cubic_row(hm, h0, h1, h2, (ym * TL_PY) ^ s, ax, a0, a1, a2) +
+                b0 * _tl_cubic_row(hm, h0, h1, h2, (y0 * TL_PY) ^ s, ax, a0, a1, a2) +
+                b1 * _tl_cubic_row(hm, h0, h1, h2, (y1 * TL_PY) ^ s, ax, a0, a1, a2) +
+                b2 * _tl_cubic_row(hm, h0, h1, h2, (y2 * TL_PY) ^ s, ax, a0, a1, a2);
+    return sum * (real_t)0.64;  // 1 / 1.25^2
+}
+
+realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coord_t period)
+{
+    uintv x0, x1, y0, y1, z0, z1;
+    realv fx, fy, fz;
+    tl_lattice2(px, period, &x0, &x1, &fx);
+    tl_lattice2(py, period, &y0, &y1, &fy);
+    tl_lattice2(pz, period, &z0, &z1, &fz);
+    uint s = tl_hash_mix1(seed);
+    uintv hx0 = x0 * TL_PX, hx1 = x1 * TL_PX;
+    uintv hy0 = y0 * TL_PY, hy1 = y1 * TL_PY;
+    uintv hz0 = (z0 * TL_PZ) ^ s, hz1 = (z1 * TL_PZ) ^ s;
+#define _TL_V3(hx, hy, hz) tl_hash_signed(tl_hash_mixv((hx) ^ (hy) ^ (hz)))
+    realv lo = tl_lerp(tl_lerp(_TL_V3(hx0, hy0, hz0), _TL_V3(hx1, hy0, hz0), fx),
+                       tl_lerp(_TL_V3(hx0, hy1, hz0), _TL_V3(hx1, hy1, hz0), fx), fy);
+    realv hi = tl_lerp(tl_lerp(_TL_V3(hx0, hy0, hz1), _TL_V3(hx1, hy0, hz1), fx),
+                       tl_lerp(_TL_V3(hx0, hy1, hz1), _TL_V3(hx1, hy1, hz1), fx), fy);
+#undef _TL_V3
+    return tl_lerp(lo, hi, fz);
+}
+
+realv tl_value3_cubic(coordv px, coordv py, coordv pz, uint seed, coord_t period)
+{
+    uintv xm, x0, x1, x2, ym, y0, y1, y2, zc[4];
+    realv fx, fy, fz, ax, a0, a1, a2, by[4], cz[4];
+    tl_lattice4(px, period, &xm, &x0, &x1, &x2, &fx);
+    tl_lattice4(py, period, &ym, &y0, &y1, &y2, &fy);
+    tl_lattice4(pz, period, &zc[0], &zc[1], &zc[2], &zc[3], &fz);
+    tl_catmull_rom(fx, &ax, &a0, &a1, &a2);
+    tl_catmull_rom(fy, &by[0], &by[1], &by[2], &by[3]);
+    tl_catmull_rom(fz, &cz[0], &cz[1], &cz[2], &cz[3]);
+    uint s = tl_hash_mix1(seed);
+    uintv hm = xm * TL_PX, h0 = x0 * TL_PX, h1 = x1 * TL_PX, h2 = x2 * TL_PX;
+    uintv hy[4] = {ym * TL_PY, y0 * TL_PY, y1 * TL_PY, y2 * TL_PY};
+    realv sum = (realv)((real_t)0);
+    for (int k = 0; k < 4; ++k) {
+        uintv hz = (zc[k] * TL_PZ) ^ s;
+        realv plane = (realv)((real_t)0);
+        for (int j = 0; j < 4; ++j)
+            plane += by[j] * _tl_cubic_row(hm, h0, h1, h2, hy[j] ^ hz, ax, a0, a1, a2);
+        sum += cz[k] * plane;
+    }
+    return sum * (real_t)0.512;  // 1 / 1.25^3
+}

@@ -1,0 +1,202 @@
+"""The OpenCL device texlib runs on, and what it can do.
+
+Choice of the default device, in order: ``PYOPENCL_CTX`` (pyopencl's own variable), then
+``TEXLIB_DEVICE`` (``"P:D"`` platform and device indices, or a case-insensitive substring of
+"platform name / device name"), then PoCL (the CPU device installed from PyPI), then the first
+device of the first platform.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import weakref
+from dataclasses import dataclass
+
+import pyopencl as cl
+
+from .errors import DeviceError
+
+__all__ = [
+    "DeviceFacts",
+    "context_facts",
+    "default_context",
+    "device_facts",
+    "get_queue",
+    "list_devices",
+]
+
+_POCL_NAME = "Portable Computing Language"
+_FIX = (
+    "Install the CPU OpenCL runtime with `pip install pocl-binary-distribution` (it is a "
+    "dependency of texlib), or install your GPU vendor's OpenCL driver, then pick a device "
+    "with PYOPENCL_CTX or TEXLIB_DEVICE (e.g. TEXLIB_DEVICE=0:0 or TEXLIB_DEVICE=pocl)."
+)
+
+
+@dataclass(frozen=True)
+class DeviceFacts:
+    """What codegen needs to know about a device.
+
+    Attributes
+    ----------
+    name, platform, version : str
+        Device name, platform name and OpenCL version string.
+    fp64 : bool
+        Whether ``double`` is supported (``cl_khr_fp64`` or a double-precision config).
+    vector_width : int
+        Pixels per work-item for float kernels (the preferred float vector width, one of
+        1, 2, 4, 8, 16): 16 on AVX-512 PoCL, usually 1 on GPUs.
+    vector_width_double : int
+        The same for ``precision="float64"`` kernels.
+    host_unified_memory : bool
+        True on CPU devices; texlib then lets kernels write straight into NumPy arrays.
+    correctly_rounded_divide_sqrt : bool
+        Whether ``-cl-fp32-correctly-rounded-divide-sqrt`` is supported (float32 mode uses it).
+    """
+
+    name: str
+    platform: str
+    version: str
+    fp64: bool
+    vector_width: int
+    vector_width_double: int
+    host_unified_memory: bool
+    correctly_rounded_divide_sqrt: bool
+
+
+def list_devices():
+    """Return ``[(platform_index, device_index, platform_name, device_name), ...]``."""
+    found = []
+    try:
+        platforms = cl.get_platforms()
+    except cl.Error:
+        return found
+    for p_index, platform in enumerate(platforms):
+        try:
+            devices = platform.get_devices()
+        except cl.Error:
+            continue
+        for d_index, device in enumerate(devices):
+            found.append((p_index, d_index, platform.name, device.name))
+    return found
+
+
+def _no_device(reason):
+    listed = list_devices()
+    if listed:
+        table = "\n".join(f"  {p}:{d}  {pn} / {dn}" for p, d, pn, dn in listed)
+        found = f"OpenCL devices found:\n{table}"
+    else:
+        found = "No OpenCL platform was found."
+    return DeviceError(f"{reason}\n{found}\n{_FIX}")
+
+
+def _pick_device():
+    wanted = os.environ.get("TEXLIB_DEVICE", "").strip()
+    listed = list_devices()
+    if not listed:
+        raise _no_device("texlib found no OpenCL device.")
+    platforms = cl.get_platforms()
+
+    def device(p, d):
+        return platforms[p].get_devices()[d]
+
+    if wanted:
+        if ":" in wanted and all(part.strip().isdigit() for part in wanted.split(":", 1)):
+            p, d = (int(part) for part in wanted.split(":", 1))
+            if (p, d) not in {(pp, dd) for pp, dd, _, _ in listed}:
+                raise _no_device(f"TEXLIB_DEVICE={wanted!r} names no device.")
+            return device(p, d)
+        for p, d, pn, dn in listed:
+            if wanted.lower() in f"{pn} / {dn}".lower():
+                return device(p, d)
+        raise _no_device(f"TEXLIB_DEVICE={wanted!r} matches no device.")
+    for p, d, pn, _ in listed:
+        if pn == _POCL_NAME:
+            return device(p, d)
+    p, d, _, _ = listed[0]
+    return device(p, d)
+
+
+_lock = threading.Lock()
+_default = None
+_queues: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def default_context():
+    """Return texlib's default ``pyopencl.Context``, created on first use.
+
+    Raises
+    ------
+    DeviceError
+        If no OpenCL device is available, or the environment names one that does not exist.
+    """
+    global _default
+    with _lock:
+        if _default is None:
+            if os.environ.get("PYOPENCL_CTX"):
+                try:
+                    _default = cl.create_some_context(interactive=False)
+                except (cl.Error, RuntimeError, ValueError) as err:
+                    raise _no_device(f"PYOPENCL_CTX={os.environ['PYOPENCL_CTX']!r}: {err}") from err
+            else:
+                _default = cl.Context([_pick_device()])
+        return _default
+
+
+def get_queue(ctx=None):
+    """Return a command queue for ``ctx``.
+
+    Parameters
+    ----------
+    ctx : pyopencl.Context, pyopencl.CommandQueue or None
+        ``None`` uses the default context; a context gets one cached in-order queue; a queue
+        is used as it is.
+    """
+    if isinstance(ctx, cl.CommandQueue):
+        return ctx
+    if ctx is None:
+        ctx = default_context()
+    if not isinstance(ctx, cl.Context):
+        raise TypeError(
+            f"ctx must be a pyopencl.Context, a pyopencl.CommandQueue or None, "
+            f"got {type(ctx).__name__}"
+        )
+    with _lock:
+        queue = _queues.get(ctx)
+        if queue is None:
+            queue = _queues[ctx] = cl.CommandQueue(ctx)
+        return queue
+
+
+def device_facts(device):
+    """Return the :class:`DeviceFacts` of a ``pyopencl.Device``."""
+    fp64 = "cl_khr_fp64" in device.extensions or bool(device.double_fp_config)
+    rounded = cl.device_fp_config.CORRECTLY_ROUNDED_DIVIDE_SQRT
+    return DeviceFacts(
+        name=device.name.strip(),
+        platform=device.platform.name.strip(),
+        version=device.version.strip(),
+        fp64=fp64,
+        vector_width=_width(device.preferred_vector_width_float),
+        vector_width_double=_width(device.preferred_vector_width_double) if fp64 else 1,
+        host_unified_memory=bool(device.host_unified_memory),
+        correctly_rounded_divide_sqrt=bool(device.single_fp_config & rounded),
+    )
+
+
+def _width(preferred):
+    preferred = max(int(preferred or 1), 1)
+    return max(w for w in (1, 2, 4, 8, 16) if w <= preferred)
+
+
+_facts: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def context_facts(context):
+    """Return the :class:`DeviceFacts` of a context's first device (memoised per context)."""
+    facts = _facts.get(context)
+    if facts is None:
+        facts = _facts[context] = device_facts(context.devices[0])
+    return facts

@@ -1,0 +1,288 @@
+"""Image file I/O through OpenImageIO, with atomic writes.
+
+Supported formats, chosen from the file extension (case-insensitive):
+
+========  ============================================  ==============================
+Suffix    Stored as (``bits``)                          Default ``bits``
+========  ============================================  ==============================
+``.png``  8 or 16-bit unsigned integer                  8
+``.tif``  8 or 16-bit unsigned, or 32-bit float         16 for float input, otherwise
+``.tiff``                                               the input's own width (8/16)
+``.exr``  16-bit half or 32-bit float                   32
+========  ============================================  ==============================
+
+There is no colour management: nothing is gamma-encoded or decoded, and alpha
+is never premultiplied or un-premultiplied (OpenImageIO would otherwise do
+that for PNG files, see ``oiio:UnassociatedAlpha``). A written file first goes to a
+hidden temporary file next to the target, which then replaces the target in
+one ``os.replace`` call, so readers never see a half-written image.
+
+Examples
+--------
+>>> import numpy as np
+>>> from texlib import io as tio
+>>> ramp = np.linspace(0.0, 1.0, 12).reshape(3, 4)
+>>> path = tio.write_image("ramp.png", ramp)  # float [0, 1] -> 8-bit PNG
+>>> tio.read_image(path)[0]
+array([ 0, 23, 46, 70], dtype=uint8)
+"""
+
+from __future__ import annotations
+
+import contextlib
+import errno
+import os
+import secrets
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+import OpenImageIO as oiio  # noqa: N813 (the name its own docs use)
+
+__all__ = ["read_image", "write_image"]
+
+# bits -> stored NumPy dtype, per supported suffix.
+_STORAGE: dict[str, dict[int, type[np.generic]]] = {
+    ".png": {8: np.uint8, 16: np.uint16},
+    ".tif": {8: np.uint8, 16: np.uint16, 32: np.float32},
+    ".tiff": {8: np.uint8, 16: np.uint16, 32: np.float32},
+    ".exr": {16: np.float16, 32: np.float32},
+}
+_OIIO_TYPE = {np.uint8: "uint8", np.uint16: "uint16", np.float16: "half", np.float32: "float"}
+_INPUT_DTYPES = (np.uint8, np.uint16, np.float16, np.float32, np.float64)
+# Write and read channel values verbatim: no (un)premultiplication by alpha.
+_UNASSOCIATED = "oiio:UnassociatedAlpha"
+
+
+def write_image(
+    path: str | os.PathLike[str], image: np.ndarray, *, bits: int | None = None
+) -> Path:
+    """Write an image atomically, in the format given by the file extension.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Target file ending in ``.png``, ``.tif``, ``.tiff`` or ``.exr``. Its
+        directory must exist. An existing file is replaced only once the new
+        one is complete; if writing fails it is left untouched.
+    image : numpy.ndarray
+        Shape ``(rows, cols)`` or ``(rows, cols, channels)`` with 1-4 channels
+        (gray, gray+alpha for PNG / two plain channels otherwise, RGB, RGBA).
+        Dtype uint8, uint16, float16, float32 or float64. For integer formats
+        float values are taken as [0, 1]: clipped, scaled by 255 or 65535 and
+        rounded to nearest (NaN is an error); uint8/uint16 values are written
+        as is when the width matches, else rescaled exactly (``v * 257`` for
+        8 -> 16 bits, ``round(v / 257)`` for 16 -> 8). For float formats
+        floats are stored unchanged (NaN and inf included) and integers are
+        scaled to [0, 1].
+    bits : {8, 16, 32}, optional
+        Stored bit depth: 8 or 16 for PNG (default 8); 8, 16 or 32 (float)
+        for TIFF (default 16 for float input, else the input's own width);
+        16 (half) or 32 (float) for EXR (default 32).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` as a :class:`~pathlib.Path`.
+
+    Raises
+    ------
+    TypeError
+        If ``image`` has an unsupported dtype (bool, int64, complex, ...).
+    ValueError
+        If the extension is not supported, ``bits`` is not allowed for the
+        format, or ``image`` is empty, has the wrong number of dimensions or
+        channels, or holds NaN while an integer format is written.
+    FileNotFoundError
+        If the directory of ``path`` does not exist.
+    OSError
+        If OpenImageIO or the final rename fails (with OpenImageIO's message).
+
+    Examples
+    --------
+    >>> rgba = np.zeros((13, 7, 4), np.float32)
+    >>> tio.write_image("rgba.exr", rgba, bits=16).name  # half-float OpenEXR
+    'rgba.exr'
+    """
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in _STORAGE:
+        supported = ", ".join(sorted(_STORAGE))
+        raise ValueError(
+            f"unsupported image file extension {path.suffix!r} in {str(path)!r}; "
+            f"supported extensions: {supported}"
+        )
+    pixels = _check_image(image)
+    allowed = _STORAGE[suffix]
+    if bits is None:
+        if suffix == ".png":
+            bits = 8
+        elif suffix == ".exr":
+            bits = 32
+        else:
+            bits = 16 if pixels.dtype.kind == "f" else pixels.dtype.itemsize * 8
+    elif isinstance(bits, bool) or not isinstance(bits, (int, np.integer)) or bits not in allowed:
+        raise ValueError(f"bits must be one of {sorted(allowed)} for {suffix} files, got {bits!r}")
+    data = np.ascontiguousarray(_convert(pixels, allowed[bits]))
+
+    if not path.parent.is_dir():
+        raise FileNotFoundError(
+            errno.ENOENT,
+            "directory does not exist (write_image creates no directories)",
+            str(path.parent),
+        )
+    tmp = _reserve_temp(path)
+    try:
+        _write_oiio(path, tmp, data)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+    return path
+
+
+def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike = None) -> np.ndarray:
+    """Read an image file (the first subimage) with OpenImageIO.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Image file in any format OpenImageIO reads.
+    dtype : numpy.float32, optional
+        ``None`` (default) keeps the file's type: uint8 and uint16 are
+        returned as is, everything else (half, float, other integer widths,
+        normalized to [0, 1] by OpenImageIO) as float32. ``numpy.float32``
+        returns float32 with integer images scaled to [0, 1].
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(rows, cols)`` for one-channel files, otherwise
+        ``(rows, cols, channels)``. Channel values are as stored (no alpha
+        premultiplication).
+
+    Raises
+    ------
+    FileNotFoundError
+        If ``path`` does not exist.
+    OSError
+        If OpenImageIO cannot read the file (with its message).
+    ValueError
+        If ``dtype`` is neither ``None`` nor ``numpy.float32``.
+
+    Examples
+    --------
+    >>> path = tio.write_image("gray.tif", np.full((13, 7), 1000, np.uint16))
+    >>> tio.read_image(path).dtype, tio.read_image(path).shape
+    (dtype('uint16'), (13, 7))
+    >>> tio.read_image(path, dtype=np.float32).max()  # 1000 / 65535
+    np.float32(0.015259022)
+    """
+    if dtype is not None:
+        try:
+            ok = np.dtype(dtype) == np.float32
+        except TypeError:
+            ok = False
+        if not ok:
+            raise ValueError(f"dtype must be None or numpy.float32, got {dtype!r}")
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(errno.ENOENT, "no such image file", str(path))
+    config = oiio.ImageSpec()
+    config.attribute(_UNASSOCIATED, 1)
+    inp = oiio.ImageInput.open(str(path), config)
+    if inp is None:
+        raise OSError(f"cannot read image {str(path)!r}: {oiio.geterror() or 'unknown error'}")
+    try:
+        native = str(inp.spec().format)
+        pixels = inp.read_image(native if native in ("uint8", "uint16") else "float")
+        message = inp.geterror()
+    finally:
+        inp.close()
+    if pixels is None:
+        raise OSError(f"cannot read image {str(path)!r}: {message or 'unknown error'}")
+    if pixels.shape[-1] == 1:
+        pixels = pixels.reshape(pixels.shape[:-1])
+    if dtype is not None and pixels.dtype != np.float32:
+        scale = np.float32(np.iinfo(pixels.dtype).max)
+        pixels = pixels.astype(np.float32)
+        pixels /= scale
+    return pixels
+
+
+def _check_image(image: np.ndarray) -> np.ndarray:
+    """Return ``image`` as an array after checking its dtype and shape."""
+    image = np.asarray(image)
+    if image.dtype.type not in _INPUT_DTYPES:
+        names = ", ".join(np.dtype(t).name for t in _INPUT_DTYPES)
+        raise TypeError(f"image must have dtype {names}; got {image.dtype}")
+    if image.ndim not in (2, 3):
+        raise ValueError(
+            f"image must have shape (rows, cols) or (rows, cols, channels), got {image.shape}"
+        )
+    if image.size == 0:
+        raise ValueError(f"image must not be empty, got shape {image.shape}")
+    if image.ndim == 3 and image.shape[2] > 4:
+        raise ValueError(f"image must have 1-4 channels, got {image.shape[2]}")
+    return image
+
+
+def _convert(image: np.ndarray, target: type[np.generic]) -> np.ndarray:
+    """Convert checked pixels to the stored dtype ``target``."""
+    if np.dtype(target).kind == "f":
+        if image.dtype.kind == "u":
+            image = image / float(np.iinfo(image.dtype).max)  # float64, exact enough
+        with np.errstate(over="ignore"):  # e.g. 1e6 -> inf in half: stored unchanged
+            return image.astype(target, copy=False)
+    top = np.iinfo(target).max
+    if image.dtype.kind == "f":
+        if np.isnan(image).any():
+            raise ValueError("image contains NaN, which an integer format cannot store")
+        scaled = image.astype(np.float64)  # float32 * 65535 is exact in float64
+        np.clip(scaled, 0.0, 1.0, out=scaled)
+        scaled *= top
+        return np.rint(scaled, out=scaled).astype(target)
+    if image.dtype.itemsize == np.dtype(target).itemsize:
+        return image.astype(target, copy=False)  # copies only to fix a foreign byte order
+    if target is np.uint16:  # 8 -> 16 bits
+        return image.astype(np.uint16) * np.uint16(257)
+    return ((image.astype(np.uint32) + 128) // 257).astype(np.uint8)  # 16 -> 8 bits
+
+
+def _reserve_temp(path: Path) -> Path:
+    """Create an empty, uniquely named hidden file next to ``path``."""
+    for _ in range(100):
+        tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
+        try:
+            # 0o666 & ~umask, like a plain open(); mkstemp would force 0o600.
+            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+        except FileExistsError:
+            continue
+        return tmp
+    raise FileExistsError(errno.EEXIST, "no free temporary file name", str(path))
+
+
+def _write_oiio(final: Path, tmp: Path, data: np.ndarray) -> None:
+    """Write ``data`` to ``tmp`` in the file format that ``final``'s name selects."""
+    rows, cols = data.shape[:2]
+    channels = 1 if data.ndim == 2 else data.shape[2]
+    # Always hand OIIO a 3-D array: it takes a 2-D one as (width, channels) of a single
+    # scanline and then reads the wrong (even out-of-bounds) pixels.
+    data = data.reshape(rows, cols, channels)
+    spec = oiio.ImageSpec(cols, rows, channels, _OIIO_TYPE[data.dtype.type])
+    spec.attribute(_UNASSOCIATED, 1)
+    # The temporary name ends in ".tmp", so the writer is picked by the final name.
+    out = oiio.ImageOutput.create(str(final))
+    if out is None:
+        raise OSError(f"OpenImageIO has no writer for {str(final)!r}: {oiio.geterror()}")
+    if not out.open(str(tmp), spec):
+        raise OSError(f"OpenImageIO could not open {str(tmp)!r}: {out.geterror()}")
+    ok = False
+    try:
+        ok = bool(out.write_image(data))
+    finally:
+        ok = bool(out.close()) and ok
+        message = out.geterror()  # always fetched: OIIO complains about unread errors
+    if not ok:
+        raise OSError(f"OpenImageIO could not write {str(final)!r}: {message or 'unknown error'}")

@@ -1,0 +1,353 @@
+"""Lattice noises and their fractal sums, as field generators.
+
+Every generator evaluates at the lattice position ``scale * at`` (``at`` defaults to the
+texture coordinates ``(x, y)``, so ``scale`` is the number of lattice cells across the unit
+square: the digest's ``noise(5x, 5y)`` is ``perlin(scale=5)``). Hashing, interpolation and
+octave rules are defined exactly in ``docs/noise_spec.md``; ``tests/reference/noise.py`` is a
+float64 NumPy implementation of that page and the tests hold the kernels to it.
+"""
+
+from __future__ import annotations
+
+import numbers
+
+from . import codegen
+from ._validate import check_choice, check_int, check_real
+from .field import Field, as_field, coords
+
+__all__ = ["fbm", "perlin", "ridged", "turbulence", "value_noise", "white_noise"]
+
+_MAX_SEED = 2**32 - 1
+_MAX_PERIOD = 2**31
+
+
+def _check_common(scale, seed, tileable):
+    scale = check_real("scale", scale, low=0, low_open=True)
+    seed = check_int("seed", seed, low=0, high=_MAX_SEED)
+    if not isinstance(tileable, bool):
+        raise TypeError(f"tileable must be True or False, got {tileable!r}")
+    if tileable and (not scale.is_integer() or scale > _MAX_PERIOD):
+        raise ValueError(
+            f"scale must be an integer in [1, {_MAX_PERIOD}] when tileable=True (the tile "
+            f"period is scale lattice cells), got {scale!r}"
+        )
+    return scale, seed
+
+
+def _check_at(at):
+    if at is None:
+        return coords()
+    if isinstance(at, Field) or not isinstance(at, (tuple, list)):
+        raise TypeError(
+            f"at must be a tuple (fx, fy) or (fx, fy, fz) of fields or numbers, got {at!r}"
+        )
+    if len(at) not in (2, 3):
+        raise ValueError(f"at must have 2 or 3 components (2D or 3D noise), got {len(at)}")
+    fields = tuple(as_field(a, f"at[{i}]") for i, a in enumerate(at))
+    for i, f in enumerate(fields):
+        if f.channels != 1:
+            raise ValueError(f"at[{i}] must be a 1-channel field, got {f.channels} channels")
+    return fields
+
+
+class Generator(Field):
+    """A lattice noise node: ``kind`` is perlin, value or white."""
+
+    n_reals = 1  # scale
+    n_uints = 1  # seed
+
+    def __init__(self, kind, function, source, at, scale, seed, tileable):
+        self.kind = kind
+        self.inputs = at
+        self.dims = len(at)
+        self.function = f"{function}{self.dims}" if kind != "value" else function.format(
+            d=self.dims)
+        self.includes = (source,)
+        self.scale, self.seed, self.tileable = scale, seed, tileable
+
+    def key(self):
+        return ("generator", self.function, self.tileable)
+
+    def params(self):
+        return (self.scale,), (self.seed,)
+
+    def lattice_positions(self, em, args, scale):
+        """Emit ``scale * at`` per axis in coordinate precision; return the variable names."""
+        return [
+            em.declare("coord", f"{em.as_coord(a.kind, a.exprs[0])} * {scale}") for a in args
+        ]
+
+    def emit(self, em, args, reals, uints):
+        pos = self.lattice_positions(em, args, reals[0])
+        period = reals[0] if self.tileable else "(coord_t)0"
+        call = f"{self.function}({', '.join(pos)}, {uints[0]}, {period})"
+        return codegen.Val("real", (em.declare("real", call),))
+
+    def describe(self):
+        extra = ", tileable=True" if self.tileable else ""
+        return f"{self.kind}(scale={self.scale:g}, seed={self.seed}{extra})"
+
+
+def perlin(*, scale=1.0, seed=0, tileable=False, at=None):
+    """Improved Perlin gradient noise (quintic fade), 2D or 3D.
+
+    Parameters
+    ----------
+    scale : float
+        Lattice cells per unit of ``at`` (> 0); the lattice position is ``scale * at``.
+    seed : int
+        In [0, 2**32 - 1].
+    tileable : bool
+        Periodic with period 1 in each component of ``at`` (``scale`` must be an integer).
+    at : tuple of 2 or 3 fields or numbers, optional
+        Where to evaluate, in texture coordinates; default ``(x, y)``. Three components give
+        3D noise (e.g. ``at=(x, y, 0.5)`` is a slice).
+
+    Returns
+    -------
+    Field
+        1 channel, signed, in [-1, 1]: 2D is exactly bounded by 1 (eight gradients of length
+        sqrt(2); the bound is reached at cell centres), 3D measured below 1 (see Notes). 0 at
+        every lattice point, C2 everywhere.
+
+    Raises
+    ------
+    ValueError, TypeError
+        For a non-finite or non-positive scale, a seed outside [0, 2**32 - 1], a non-integer
+        scale with ``tileable=True``, or an ``at`` that is not 2 or 3 one-channel values.
+
+    Notes
+    -----
+    Kernel ``kernels/noise/gradient.cl``; digest section 3 ("10x10 Gradient (Perlin)",
+    ``noise(5x, 5y)``); definition ``docs/noise_spec.md`` section 4. Measured against the
+    float64 reference (``tests/test_noise.py``): max error 3e-7 (2D) and 4e-7 (3D) with
+    ``precision="float32"``, the same at lattice positions near 1e9.
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> tl.perlin(scale=10, seed=1).render((64, 64)).shape
+    (64, 64)
+    """
+    scale, seed = _check_common(scale, seed, tileable)
+    return Generator("perlin", "tl_perlin", "noise/gradient.cl", _check_at(at), scale, seed,
+                     tileable)
+
+
+def value_noise(*, scale=1.0, seed=0, interp="bilinear", tileable=False, at=None):
+    """Value noise: hashed lattice values in [-1, 1) interpolated between cells.
+
+    Parameters
+    ----------
+    scale, seed, tileable, at
+        As in :func:`perlin`.
+    interp : {"bilinear", "bicubic"}
+        ``"bilinear"`` (trilinear in 3D): linear weights, C0, exactly linear along lattice
+        lines, output in [-1, 1). ``"bicubic"`` (tricubic in 3D): Catmull-Rom (Keys, a = -0.5)
+        convolution over the 4x4 (4x4x4) surrounding lattice values, C1 and interpolating;
+        its overshoot bound is 1.25 per axis (sum of |weights| at t = 0.5), and the sum is
+        divided by 1.25**2 (1.25**3) so the output lies in [-1, 1].
+
+    Returns
+    -------
+    Field
+        1 channel, signed, in [-1, 1].
+
+    Notes
+    -----
+    Kernel ``kernels/noise/value.cl``; digest section 3 ("10x10 Bilinear", "10x10 Bicubic");
+    ``docs/noise_spec.md`` section 5. Max error against the float64 reference: 2e-7
+    (bilinear), 5e-7 (bicubic).
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> tl.value_noise(scale=10, interp="bicubic").render((8, 8)).dtype
+    dtype('float32')
+    """
+    check_choice("interp", interp, ("bilinear", "bicubic"))
+    scale, seed = _check_common(scale, seed, tileable)
+    function = "tl_value{d}_linear" if interp == "bilinear" else "tl_value{d}_cubic"
+    return Generator("value", function, "noise/value.cl", _check_at(at), scale, seed, tileable)
+
+
+def white_noise(*, scale=1.0, seed=0, tileable=False, at=None):
+    """White ("pure") noise: one uniform value in [0, 1) per lattice cell.
+
+    ``scale`` equal to the render's side gives one independent value per pixel. The values
+    are multiples of 2**-24, so float32 results equal the reference exactly.
+
+    Parameters
+    ----------
+    scale, seed, tileable, at
+        As in :func:`perlin`.
+
+    Returns
+    -------
+    Field
+        1 channel in [0, 1), constant inside each lattice cell.
+
+    Notes
+    -----
+    Kernel ``kernels/noise/white.cl``; digest section 3 ("Pure noise");
+    ``docs/noise_spec.md`` section 6.
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> img = tl.white_noise(scale=16).render((16, 16))
+    >>> bool(img.min() >= 0 and img.max() < 1)
+    True
+    """
+    scale, seed = _check_common(scale, seed, tileable)
+    return Generator("white", "tl_white", "noise/white.cl", _check_at(at), scale, seed,
+                     tileable)
+
+
+class Fractal(Field):
+    """A sum of octaves of a base generator, looped inside the kernel."""
+
+    n_reals = 3  # scale, lacunarity, gain
+    n_uints = 2  # seed, octaves
+
+    def __init__(self, kind, base, octaves, lacunarity, gain):
+        self.kind, self.base = kind, base
+        self.inputs = base.inputs
+        self.includes = (*base.includes, "noise/fractal.cl")
+        self.octaves, self.lacunarity, self.gain = octaves, lacunarity, gain
+
+    def key(self):
+        return ("fractal", self.kind, self.base.function, self.base.tileable)
+
+    def params(self):
+        return (self.base.scale, self.lacunarity, self.gain), (self.base.seed, self.octaves)
+
+    def emit(self, em, args, reals, uints):
+        scale, lacunarity, gain = reals
+        seed, octaves = uints
+        pos = self.base.lattice_positions(em, args, scale)
+        offsets = ("ox", "oy", "oz")[: len(pos)]
+        moved = ", ".join(f"{p} * freq + {o}" for p, o in zip(pos, offsets, strict=True))
+        out = em.fresh()
+        em.line(f"realv {out};")
+        em.line("{")
+        em.line(f"    coord_t freq = (coord_t)1, period = "
+                f"{scale if self.base.tileable else '(coord_t)0'};")
+        em.line("    real_t amp = (real_t)1, norm = (real_t)0;")
+        em.line("    realv acc = (realv)((real_t)0), prev = (realv)((real_t)1);")
+        em.line(f"    for (int k = 0; k < (int){octaves}; ++k) {{")
+        em.line(f"        const uint sk = tl_octave_seed({seed}, k);")
+        em.line("        coord_t ox, oy, oz;")
+        em.line("        tl_octave_offset(sk, k, &ox, &oy, &oz);")
+        em.line(f"        const realv n = {self.base.function}({moved}, sk, period);")
+        if self.kind == "fbm":
+            em.line("        acc += amp * n;")
+        elif self.kind == "turbulence":
+            em.line("        acc += amp * fabs(n);")
+        else:  # ridged: each octave damped where the previous one is low
+            em.line("        realv s = (real_t)1 - fabs(n);")
+            em.line("        if (k > 0)")
+            em.line("            s *= fmin(fmax((real_t)2 * prev, (real_t)0), (real_t)1);")
+            em.line("        prev = s;")
+            em.line("        acc += amp * s;")
+        em.line("        norm += amp;")
+        em.line(f"        amp *= (real_t){gain};")
+        em.line(f"        freq *= {lacunarity};")
+        em.line(f"        period *= {lacunarity};")
+        em.line("    }")
+        em.line(f"    {out} = acc / norm;")
+        em.line("}")
+        return codegen.Val("real", (out,))
+
+    def describe(self):
+        return (f"{self.kind}({self.base.describe()}, octaves={self.octaves}, "
+                f"lacunarity={self.lacunarity:g}, gain={self.gain:g})")
+
+
+def _fractal(kind, noise, octaves, lacunarity, gain):
+    if not isinstance(noise, Generator):
+        raise TypeError(
+            f"noise must be a field made by a texlib generator (perlin, value_noise, "
+            f"white_noise), got {type(noise).__name__}"
+        )
+    octaves = check_int("octaves", octaves, low=1, high=32)
+    lacunarity = check_real("lacunarity", lacunarity, low=0, low_open=True)
+    gain = check_real("gain", gain, low=0, low_open=True)
+    if noise.tileable and not (lacunarity.is_integer() and isinstance(lacunarity, numbers.Real)):
+        raise ValueError(
+            f"lacunarity must be an integer when the noise is tileable (each octave's period "
+            f"is scale * lacunarity**k), got {lacunarity!r}"
+        )
+    return Fractal(kind, noise, octaves, lacunarity, gain)
+
+
+def fbm(noise, *, octaves=8, lacunarity=2.0, gain=0.5):
+    """Fractional Brownian motion: a normalised sum of octaves of ``noise``.
+
+    ``fbm = sum_k gain**k n_k / sum_k gain**k`` where octave ``k`` evaluates the base at
+    ``lacunarity**k`` times its lattice position, plus a per-octave lattice offset, with a
+    per-octave seed (octave 0 is the base itself: ``octaves=1`` equals ``noise``).
+
+    Parameters
+    ----------
+    noise : Field
+        A field made by :func:`perlin`, :func:`value_noise` or :func:`white_noise`.
+    octaves : int
+        In [1, 32]; a kernel argument (changing it does not rebuild).
+    lacunarity : float
+        Frequency ratio between octaves (> 0; an integer when ``noise`` is tileable, which
+        keeps the sum tileable).
+    gain : float
+        Amplitude ratio between octaves (> 0).
+
+    Returns
+    -------
+    Field
+        1 channel, in the base's range ([-1, 1] for perlin and value noise); the sum of
+        amplitudes divides, so the range does not grow with the octave count.
+
+    Notes
+    -----
+    Octave rules in ``kernels/noise/fractal.cl`` and ``docs/noise_spec.md`` section 7;
+    digest section 3 ("Multi-octave Perlin"). Max error against the float64 reference with
+    8 octaves: 5e-7.
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> tl.fbm(tl.perlin(scale=4), octaves=6).render((32, 32)).shape
+    (32, 32)
+    """
+    return _fractal("fbm", noise, octaves, lacunarity, gain)
+
+
+def turbulence(noise, *, octaves=8, lacunarity=2.0, gain=0.5):
+    """Turbulence, the digest's "inflected" noise: ``sum_k gain**k |n_k| / sum_k gain**k``.
+
+    Same octaves as :func:`fbm`; ``octaves=1`` is ``|noise|``. Returns a 1-channel field in
+    [0, 1] (for signed bases in [-1, 1]). Digest section 3 ("Inflected Perlin").
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> float(tl.turbulence(tl.perlin(scale=4)).render((16, 16)).min()) >= 0
+    True
+    """
+    return _fractal("turbulence", noise, octaves, lacunarity, gain)
+
+
+def ridged(noise, *, octaves=8, lacunarity=2.0, gain=0.5):
+    """Ridged noise: ``1 - |n|`` for one octave, a ridged multifractal for several.
+
+    ``s_k = 1 - |n_k|``; ``r_0 = s_0``; ``r_k = s_k * clamp(2 r_{k-1}, 0, 1)`` (Musgrave's
+    weighting: fine ridges only where coarser ones are high); the result is
+    ``sum_k gain**k r_k / sum_k gain**k``, a 1-channel field in [0, 1] (for signed bases in
+    [-1, 1]). Same octaves as :func:`fbm`. Digest section 3 ("Ridged Perlin").
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> float(tl.ridged(tl.perlin(scale=4), octaves=1).render((16, 16)).max()) <= 1
+    True
+    """
+    return _fractal("ridged", noise, octaves, lacunarity, gain)

@@ -1,0 +1,59 @@
+"""Patterns built from the field API: the digest's formula panels.
+
+Each is an ordinary field expression (see its ``describe()``), so it fuses with anything else.
+"""
+
+from __future__ import annotations
+
+from ._validate import check_int, check_real
+from .field import coords, sin
+from .noise import perlin
+
+__all__ = ["bands", "marble"]
+
+
+def bands(*, frequency=50.0):
+    """Sine bands across x: ``(1 + sin(frequency * x)) / 2``, in [0, 1].
+
+    Parameters
+    ----------
+    frequency : float
+        Angular frequency in radians per unit of x (finite); the digest's panel uses 50.
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> img = tl.bands(frequency=50).render((4, 256))
+    >>> bool(img.min() >= 0 and img.max() <= 1)
+    True
+    """
+    frequency = check_real("frequency", frequency)
+    x, _ = coords()
+    return (1 + sin(frequency * x)) / 2
+
+
+def marble(*, frequency=50.0, scale=5.0, seed=0):
+    """Marble: ``(1 + sin(frequency * ((x + noise(scale x, scale y)) / 2))) / 2``, in [0, 1].
+
+    The digest's formula (section 3) with ``noise = perlin(scale=scale, seed=seed)``: bands
+    across x whose phase the noise bends.
+
+    Parameters
+    ----------
+    frequency : float
+        Angular frequency of the bands (finite); the digest uses 50.
+    scale : float
+        Lattice cells of the distorting noise across the unit square (> 0); digest: 5.
+    seed : int
+        Seed of the noise, in [0, 2**32 - 1].
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> tl.marble(seed=7).render((32, 32)).shape
+    (32, 32)
+    """
+    frequency = check_real("frequency", frequency)
+    seed = check_int("seed", seed, low=0, high=2**32 - 1)
+    x, _ = coords()
+    return (1 + sin(frequency * ((x + perlin(scale=scale, seed=seed)) / 2))) / 2
