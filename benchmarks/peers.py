@@ -577,6 +577,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--threads", default="1,2", help="comma-separated (default 1,2)")
+    parser.add_argument("--only", default="", help="comma-separated workloads (default: all)")
     parser.add_argument("--list", action="store_true", help="list available peers and exit")
     args = parser.parse_args(argv)
 
@@ -594,7 +595,10 @@ def main(argv: list[str] | None = None) -> int:
     )
     head = "".join(f"{f't={t}':>9}" for t in thread_counts)
     print(f"{'workload':<12}{'peer':<15}{head}{'min':>9}{'max':>9}  same")
+    only = [w for w in args.only.split(",") if w]
     for workload, peers in available_peers().items():
+        if only and workload not in only:
+            continue
         for peer, fn in peers.items():
             cells, ref, same = [], None, ""
             for t in thread_counts:

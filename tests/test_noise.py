@@ -1,0 +1,333 @@
+"""Noise generators against the float64 reference, their promised properties and errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose, assert_array_equal
+from reference import noise as ref
+
+import texlib as tl
+
+# float32 kernels vs the float64 reference. The measured maxima over the cases below are in
+# the generators' docstrings; these bounds leave about 2x headroom.
+ATOL = {
+    "perlin": 4e-6,  # the quintic fade cancels near t = 1 in float32
+    "perlin3": 4e-6,
+    "value_bilinear": 5e-7,
+    "value_bicubic": 1e-6,
+    "white": 0.0,  # multiples of 2^-24: exact
+    "fractal": 4e-6,
+}
+SHAPES = [(1, 1), (13, 11), (64, 77)]
+SEEDS = [0, 1, 2376609660, 2**32 - 1]
+
+
+def _render2(kind, shape, scale, seed, tileable=False, region=None):
+    if kind == "perlin":
+        field = tl.perlin(scale=scale, seed=seed, tileable=tileable)
+        want = ref.render_perlin(shape, scale=scale, seed=seed, tileable=tileable, region=region)
+    elif kind == "white":
+        field = tl.white_noise(scale=scale, seed=seed, tileable=tileable)
+        want = ref.render_white(shape, scale=scale, seed=seed, tileable=tileable, region=region)
+    else:
+        interp = kind.split("_")[1]
+        field = tl.value_noise(scale=scale, seed=seed, interp=interp, tileable=tileable)
+        want = ref.render_value(
+            shape, scale=scale, seed=seed, interp=interp, tileable=tileable, region=region
+        )
+    return field.render(shape, region=region), want
+
+
+@pytest.mark.parametrize("kind", ["perlin", "value_bilinear", "value_bicubic", "white"])
+@pytest.mark.parametrize("shape", SHAPES)
+@pytest.mark.parametrize("seed", SEEDS)
+def test_2d_generators_match_float64_reference(kind, shape, seed):
+    scale = 77.0 if kind == "white" else 10.0
+    got, want = _render2(kind, shape, scale, seed)
+    assert got.dtype == np.float32
+    assert got.shape == shape
+    assert_allclose(got, want, rtol=0, atol=ATOL[kind])
+
+
+@pytest.mark.parametrize("kind", ["perlin", "value_bilinear", "value_bicubic", "white"])
+@pytest.mark.parametrize("scale", [0.37, 3.0, 1234.5])
+def test_2d_generators_match_reference_at_odd_scales(kind, scale):
+    got, want = _render2(kind, (40, 33), scale, 99)
+    assert_allclose(got, want, rtol=0, atol=ATOL[kind])
+
+
+@pytest.mark.parametrize("kind", ["perlin", "value_bilinear", "value_bicubic", "white"])
+def test_tileable_generators_match_reference(kind):
+    got, want = _render2(kind, (48, 40), 4.0, 7, tileable=True)
+    assert_allclose(got, want, rtol=0, atol=ATOL[kind])
+
+
+def _sample_points(n, seed, spread):
+    rng = np.random.default_rng(seed)
+    return rng.uniform(-spread, spread, n), rng.uniform(-spread, spread, n)
+
+
+@pytest.mark.parametrize("seed", [3, 2376609660])
+def test_3d_generators_match_reference(seed):
+    xs, ys = _sample_points(5000, seed, 50.0)
+    x, y = tl.coords()
+    for z in (0.0, 0.371, -17.25):
+        for name, field, want, atol in [
+            ("perlin3", tl.perlin(scale=2.5, seed=seed, at=(x, y, z)),
+             ref.perlin3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed), ATOL["perlin3"]),
+            ("value3 bilinear", tl.value_noise(scale=2.5, seed=seed, at=(x, y, z)),
+             ref.value3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed, "bilinear"),
+             ATOL["value_bilinear"]),
+            ("value3 bicubic", tl.value_noise(scale=2.5, seed=seed, interp="bicubic",
+                                              at=(x, y, z)),
+             ref.value3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed, "bicubic"),
+             ATOL["value_bicubic"]),
+            ("white3", tl.white_noise(scale=2.5, seed=seed, at=(x, y, z)),
+             ref.white3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed), 0.0),
+        ]:
+            got = field.sample(xs, ys)
+            assert_allclose(got, want, rtol=0, atol=atol, err_msg=name)
+    # z varying per point: at=(x, y, x + y) exercises a computed third axis
+    got = tl.perlin(scale=2.5, seed=seed, at=(x, y, x + y)).sample(xs, ys)
+    want = ref.perlin3(2.5 * xs, 2.5 * ys, 2.5 * (xs + ys), seed)
+    assert_allclose(got, want, rtol=0, atol=ATOL["perlin3"])
+
+
+@pytest.mark.parametrize("kind", ["fbm", "turbulence", "ridged"])
+@pytest.mark.parametrize("base", ["perlin", "value"])
+@pytest.mark.parametrize(("octaves", "lacunarity", "gain"), [(1, 2.0, 0.5), (8, 2.0, 0.5),
+                                                               (5, 2.7, 0.61)])
+def test_fractals_match_reference(kind, base, octaves, lacunarity, gain):
+    shape, scale, seed = (45, 38), 3.0, 2376609660
+    noise = tl.perlin(scale=scale, seed=seed) if base == "perlin" else tl.value_noise(
+        scale=scale, seed=seed, interp="bicubic")
+    got = getattr(tl, kind)(noise, octaves=octaves, lacunarity=lacunarity, gain=gain)
+    want = ref.render_fractal(kind, base, shape, scale=scale, seed=seed, octaves=octaves,
+                              lacunarity=lacunarity, gain=gain, interp="bicubic")
+    assert_allclose(got.render(shape), want, rtol=0, atol=ATOL["fractal"])
+
+
+def test_fractal_of_3d_noise_matches_reference():
+    x, y = tl.coords()
+    xs, ys = _sample_points(3000, 5, 4.0)
+    got = tl.fbm(tl.perlin(scale=3, seed=4, at=(x, y, 0.25)), octaves=6).sample(xs, ys)
+    want = ref.fractal(ref.perlin3, (3 * xs, 3 * ys, np.full_like(xs, 0.75)), 4,
+                       octaves=6, lacunarity=2.0, gain=0.5, kind="fbm")
+    assert_allclose(got, want, rtol=0, atol=ATOL["fractal"])
+
+
+@pytest.mark.parametrize("make", [
+    lambda: tl.perlin(scale=5, seed=3),
+    lambda: tl.value_noise(scale=5, seed=3, interp="bicubic"),
+    lambda: tl.white_noise(scale=5, seed=3),
+])
+def test_fbm_with_one_octave_equals_its_base_bit_for_bit(make):
+    base = make()
+    assert_array_equal(tl.fbm(base, octaves=1).render((31, 29)), base.render((31, 29)))
+
+
+def test_turbulence_and_ridged_with_one_octave_are_abs_and_one_minus_abs():
+    base = tl.perlin(scale=5, seed=3)
+    n = base.render((31, 29))
+    assert_allclose(tl.turbulence(base, octaves=1).render((31, 29)), np.abs(n), atol=1e-7)
+    assert_allclose(tl.ridged(base, octaves=1).render((31, 29)), 1 - np.abs(n), atol=1e-7)
+
+
+# ---- huge coordinates (DESIGN decision 3) ----------------------------------------------------
+
+
+@pytest.mark.parametrize("offset", [0.0, 1e4, 1e7, 1e8, -1e8])
+@pytest.mark.parametrize("kind", ["perlin", "value_bicubic"])
+def test_huge_coordinate_renders_as_accurate_as_near_the_origin(offset, kind):
+    # lattice positions up to scale * (offset + 1) ~ 1e9
+    region = (offset, offset, offset + 1.0, offset + 1.0)
+    got, want = _render2(kind, (32, 48), 10.0, 11, region=region)
+    assert np.isfinite(got).all()
+    assert_allclose(got, want, rtol=0, atol=ATOL[kind])
+    assert np.std(got) > 0.1  # real noise, not a constant or zeros
+
+
+def test_huge_coordinate_white_noise_is_exact():
+    region = (1e8, -1e8, 1e8 + 1.0, -1e8 + 1.0)
+    got, want = _render2("white", (32, 32), 32.0, 5, region=region)
+    assert_array_equal(got, want)
+
+
+def test_huge_coordinate_samples_and_fbm():
+    rng = np.random.default_rng(42)
+    xs = 1e8 + rng.uniform(0, 1, 4000)
+    ys = -3e8 + rng.uniform(0, 1, 4000)
+    got = tl.perlin(scale=3, seed=1).sample(xs, ys)  # lattice positions near 3e8 and -9e8
+    assert_allclose(got, ref.perlin2(3 * xs, 3 * ys, 1), rtol=0, atol=ATOL["perlin"])
+    got = tl.fbm(tl.perlin(scale=3, seed=1), octaves=4).sample(xs, ys)
+    want = ref.fractal(ref.perlin2, (3 * xs, 3 * ys), 1, octaves=4, kind="fbm")
+    assert_allclose(got, want, rtol=0, atol=ATOL["fractal"])
+
+
+def test_huge_coordinates_have_no_seam_or_nan():
+    # a row crossing the lattice cell 1e9 exactly: continuous values, no NaN
+    x = np.linspace(1e9 - 2, 1e9 + 2, 4001) / 10
+    got = tl.perlin(scale=10, seed=2).sample(x, np.full_like(x, 0.123))
+    assert np.isfinite(got).all()
+    assert np.abs(np.diff(got)).max() < 0.01
+
+
+# ---- properties a wrong kernel breaks ----------------------------------------------------------
+
+
+def test_perlin_is_zero_at_lattice_points():
+    ix, iy = np.meshgrid(np.arange(-20, 21), np.arange(-20, 21))
+    for seed in (0, 7, 2**32 - 1):
+        assert_array_equal(tl.perlin(scale=1, seed=seed).sample(ix, iy), 0)
+        x, y = tl.coords()
+        assert_array_equal(tl.perlin(scale=1, seed=seed, at=(x, y, 3.0)).sample(ix, iy), 0)
+
+
+def test_perlin_is_c2_across_cell_borders():
+    # One-sided second differences on each side of a cell border agree (C2); a cubic fade
+    # (C1 only) would differ there by O(1). float64 renders keep the differences clean.
+    h = 1e-4
+    field = tl.perlin(scale=1, seed=9)
+    for border, yv in [(5.0, 0.3), (-3.0, 0.71), (12.0, -4.2)]:
+        for axis in (0, 1):
+            lo, hi = border - 4 * h, border + 4 * h
+            region = (lo, yv, hi, yv + h) if axis == 0 else (yv, lo, yv + h, hi)
+            shape = (1, 8) if axis == 0 else (8, 1)
+            f = field.render(shape, region=region, precision="float64", dtype=np.float64)
+            f = f.ravel()  # samples at border + (k - 3.5) h, k = 0..7
+            left = (f[3] - 2 * f[2] + f[1]) / h**2
+            right = (f[6] - 2 * f[5] + f[4]) / h**2
+            assert abs(left - right) < 0.05, (border, axis, left, right)
+
+
+def test_bilinear_value_noise_is_linear_along_lattice_lines():
+    t = np.linspace(0, 1, 33)
+    field = tl.value_noise(scale=1, seed=5)
+    for cell in (0, 3, -2):
+        line = field.sample(cell + t, np.full_like(t, 4.0), precision="float64")
+        assert_allclose(line, line[0] + t * (line[-1] - line[0]), atol=1e-6)
+
+
+@pytest.mark.parametrize("make", [
+    lambda: tl.perlin(scale=6, seed=1, tileable=True),
+    lambda: tl.value_noise(scale=6, seed=1, tileable=True),
+    lambda: tl.value_noise(scale=6, seed=1, interp="bicubic", tileable=True),
+    lambda: tl.white_noise(scale=6, seed=1, tileable=True),
+    lambda: tl.fbm(tl.perlin(scale=3, seed=1, tileable=True), octaves=6),
+    lambda: tl.ridged(tl.value_noise(scale=3, seed=1, tileable=True), octaves=4, lacunarity=3),
+])
+def test_tileable_noise_equals_itself_shifted_by_one(make):
+    field = make()
+    rng = np.random.default_rng(1)
+    xs, ys = rng.uniform(0, 1, 2000), rng.uniform(0, 1, 2000)
+    base = field.sample(xs, ys, precision="float64")
+    for dx, dy in [(1, 0), (0, 1), (-1, 1), (5, -3)]:
+        assert_allclose(field.sample(xs + dx, ys + dy, precision="float64"), base, atol=1e-6)
+    # and a tileable render's opposite edges continue into each other
+    img = field.render((64, 64))
+    wrap = field.render((64, 1), region=(1.0, 0.0, 1.0 + 1 / 64, 1.0))
+    assert_allclose(wrap[:, 0], img[:, 0], atol=1e-6)
+
+
+def test_white_noise_is_uniform_chi_square():
+    img = tl.white_noise(scale=512, seed=12345).render((512, 512)).ravel()
+    counts, _ = np.histogram(img, bins=64, range=(0, 1))
+    expected = img.size / 64
+    chi2 = ((counts - expected) ** 2 / expected).sum()
+    # 63 degrees of freedom: the 99.9 % quantile is about 103
+    assert chi2 < 103, chi2
+
+
+def test_white_noise_has_no_neighbour_correlation():
+    img = tl.white_noise(scale=512, seed=777).render((512, 512)).astype(np.float64)
+    v = img - img.mean()
+    for a, b in [(v[:, 1:], v[:, :-1]), (v[1:, :], v[:-1, :]), (v[1:, 1:], v[:-1, :-1])]:
+        r = (a * b).mean() / v.var()
+        assert abs(r) < 0.01, r  # 4 sigma for 262144 samples is 0.008
+
+
+def test_white_noise_is_constant_per_cell():
+    img = tl.white_noise(scale=8, seed=3).render((64, 64))
+    blocks = img.reshape(8, 8, 8, 8)
+    assert (blocks == blocks[:, :1, :, :1]).all()
+    assert len(np.unique(img)) == 64
+
+
+def test_generators_stay_in_their_documented_ranges():
+    shape = (256, 256)
+    cases = {
+        "perlin": (tl.perlin(scale=37, seed=1), -1, 1),
+        "perlin3": (tl.perlin(scale=37, seed=1, at=(*tl.coords(), 0.5)), -1, 1),
+        "bilinear": (tl.value_noise(scale=37, seed=1), -1, 1),
+        "bicubic": (tl.value_noise(scale=37, seed=1, interp="bicubic"), -1, 1),
+        "white": (tl.white_noise(scale=256, seed=1), 0, 1),
+        "fbm": (tl.fbm(tl.perlin(scale=5, seed=1)), -1, 1),
+        "turbulence": (tl.turbulence(tl.perlin(scale=5, seed=1)), 0, 1),
+        "ridged": (tl.ridged(tl.perlin(scale=5, seed=1)), 0, 1),
+    }
+    for name, (field, lo, hi) in cases.items():
+        img = field.render(shape)
+        assert lo <= img.min() and img.max() <= hi, name
+        assert img.max() - img.min() > 0.3, name
+
+
+def test_seeds_decorrelate():
+    a = tl.perlin(scale=8, seed=1).render((128, 128)).ravel()
+    b = tl.perlin(scale=8, seed=2).render((128, 128)).ravel()
+    assert abs(np.corrcoef(a, b)[0, 1]) < 0.1
+
+
+def test_fbm_is_not_pinned_to_zero_at_the_origin():
+    values = [tl.fbm(tl.perlin(scale=1, seed=s), octaves=8).sample(0.0, 0.0) for s in range(8)]
+    assert np.abs(values).max() > 1e-3  # octave offsets: later octaves are not all 0 there
+
+
+# ---- errors -------------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("scale", [0, -1.0, float("nan"), float("inf")])
+def test_bad_scale(scale):
+    with pytest.raises(ValueError, match="scale"):
+        tl.perlin(scale=scale)
+
+
+@pytest.mark.parametrize("seed", [-1, 2**32, 1.5])
+def test_bad_seed(seed):
+    with pytest.raises((ValueError, TypeError), match="seed"):
+        tl.value_noise(seed=seed)
+
+
+def test_tileable_needs_integer_scale():
+    with pytest.raises(ValueError, match="scale must be an integer"):
+        tl.perlin(scale=2.5, tileable=True)
+    with pytest.raises(ValueError, match="lacunarity must be an integer"):
+        tl.fbm(tl.perlin(scale=2, tileable=True), lacunarity=2.5)
+
+
+@pytest.mark.parametrize("octaves", [0, 33, -2])
+def test_bad_octaves(octaves):
+    with pytest.raises(ValueError, match="octaves"):
+        tl.fbm(tl.perlin(), octaves=octaves)
+
+
+def test_bad_interp_at_and_base():
+    with pytest.raises(ValueError, match="interp"):
+        tl.value_noise(interp="cubic")
+    x, y = tl.coords()
+    with pytest.raises(ValueError, match="at"):
+        tl.perlin(at=(x,))
+    with pytest.raises(ValueError, match="at"):
+        tl.perlin(at=(x, y, x, y))
+    with pytest.raises(TypeError, match="at"):
+        tl.perlin(at=x)
+    with pytest.raises(ValueError, match=r"at\[1\]"):
+        tl.perlin(at=(x, tl.stack(x, y)))
+    with pytest.raises(TypeError, match="noise"):
+        tl.fbm(x + 1)
+    with pytest.raises(TypeError, match="noise"):
+        tl.fbm(tl.fbm(tl.perlin()))
+    with pytest.raises(ValueError, match="gain"):
+        tl.fbm(tl.perlin(), gain=float("nan"))
+    with pytest.raises(ValueError, match="lacunarity"):
+        tl.ridged(tl.perlin(), lacunarity=0)
