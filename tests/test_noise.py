@@ -331,3 +331,16 @@ def test_bad_interp_at_and_base():
         tl.fbm(tl.perlin(), gain=float("nan"))
     with pytest.raises(ValueError, match="lacunarity"):
         tl.ridged(tl.perlin(), lacunarity=0)
+
+
+def test_positions_beyond_int64_saturate_like_the_reference():
+    xs = np.array([2.0**70, -(2.0**70), 1e300, -1e300, 2.0**62 + 2**40])
+    ys = np.full_like(xs, 3.0)
+    for field, want in [
+        (tl.value_noise(scale=1, seed=2), ref.value2(xs, ys, 2)),
+        (tl.white_noise(scale=1, seed=2), ref.white2(xs, ys, 2)),
+        (tl.perlin(scale=1, seed=2), ref.perlin2(xs, ys, 2)),
+    ]:
+        got = field.sample(xs, ys)
+        assert np.isfinite(got).all()
+        assert_allclose(got, want, rtol=0, atol=1e-6)

@@ -90,10 +90,11 @@ def test_hash_matches_python_integers_and_wraps_negative_cells():
 def test_lattice_matches_exact_floor_modulo_2_32(p):
     cell, nxt, f = ref.lattice(np.array([p]))
     assert cell.dtype == np.int64
-    exact = math.floor(p)
+    # the spec saturates floor(p) to the int64 range before reducing it modulo 2^32
+    exact = min(max(math.floor(p), -(2**63)), 2**63 - 1)
     assert int(cell[0]) % M32 == exact % M32
     assert int(nxt[0]) % M32 == (exact + 1) % M32
-    assert f[0] == p - float(exact)
+    assert f[0] == p - float(math.floor(p))
     if abs(p) < 2.0**62:
         assert int(cell[0]) == exact
 
@@ -105,7 +106,7 @@ def test_lattice_tileable_cells_are_reduced_modulo_period(p):
     exact = math.floor(p)
     assert int(cell[0]) == exact % period
     assert int(nxt[0]) == (exact % period + 1) % period
-    assert f[0] == p - float(exact)
+    assert f[0] == p - float(math.floor(p))
 
 
 def test_pixel_centres_formula():
@@ -221,10 +222,11 @@ def test_huge_positions_wrap_modulo_2_32():
         np.testing.assert_array_equal(
             ref.value3(x, y, z - shift, 11, "bicubic"), ref.value3(x, y, z, 11, "bicubic")
         )
-    # Beyond int64 range (2^70 = 0 mod 2^32) too.
+    # Beyond the int64 range floor(p) saturates (spec section 3): +2^70 is cell 2^63 - 1, that
+    # is 0xFFFFFFFF = -1 modulo 2^32, and -2^70 is cell -2^63 = 0 modulo 2^32.
     np.testing.assert_array_equal(
         ref.value2(np.array([2.0**70, -(2.0**70)]), np.array([3.0, 3.0]), 2),
-        ref.value2(np.array([0.0, 0.0]), np.array([3.0, 3.0]), 2),
+        ref.value2(np.array([-1.0, 0.0]), np.array([3.0, 3.0]), 2),
     )
     # 1e9 and beyond, negative: the reference follows floor/int64/mod 2^32 literally.
     p = np.array([1e9 + 0.5, -1e9 - 0.5, 1e12 + 0.25, -1e15 + 0.75])

@@ -106,9 +106,10 @@ def perlin(*, scale=1.0, seed=0, tileable=False, at=None):
     Returns
     -------
     Field
-        1 channel, signed, in [-1, 1]: 2D is exactly bounded by 1 (eight gradients of length
-        sqrt(2); the bound is reached at cell centres), 3D measured below 1 (see Notes). 0 at
-        every lattice point, C2 everywhere.
+        1 channel, signed, in [-1, 1]. 2D: the exact maximum is 1 (eight gradients of length
+        sqrt(2), all four corners pointing at the cell centre), mean 0, standard deviation
+        0.305. 3D: the raw sum's exact maximum, 1.0363538, is divided out, so |n| <= 1;
+        standard deviation 0.261. 0 at every lattice point, C2 everywhere.
 
     Raises
     ------

@@ -7,8 +7,10 @@
 // at lattice points.
 //   2D: 8 gradients of length sqrt(2), (+-1, +-1) and sqrt(2) (+-1, 0), sqrt(2) (0, +-1);
 //       |n| <= 1 (reached at cell centres when all four corner gradients point inward).
-//   3D: Perlin's 12 cube-edge gradients (16 with repeats); |n| <= 1 as measured (see
-//       texlib/noise.py for the measured extremes).
+//   3D: Perlin's 12 cube-edge gradients (16 with repeats). The raw sum reaches 1.0363538112
+//       (exact maximum over all gradient choices, at f = (0.5, 0.6447, 0.4815) and mirror
+//       images; tests/reference/measure_bounds.py), so it is divided by 1.0363539 (rounded
+//       up): |n| <= 1.
 // Precision: a float32 kernel matches the float64 reference to a few 1e-7 at any lattice
 // position representable in coord_t with fraction bits to spare (up to ~1e9 with fp64).
 
@@ -89,5 +91,5 @@ realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
                        tl_lerp(_tl_grad3(tl_hash_mixv(hx0 ^ hy1 ^ hz1), fx, gy, gz),
                                _tl_grad3(tl_hash_mixv(hx1 ^ hy1 ^ hz1), gx, gy, gz), u),
                        v);
-    return tl_lerp(lo, hi, tl_fade5(fz));
+    return tl_lerp(lo, hi, tl_fade5(fz)) * (real_t)(1.0 / 1.0363539);
 }

@@ -60,6 +60,8 @@ _MASK = np.uint64(MASK32)
 PX = 0x9E3779B1
 PY = 0x85EBCA77
 PZ = 0xC2B2AE3D
+# 3D Perlin is divided by its exact maximum, rounded up (spec section 4).
+PERLIN3_NORM = 1.0 / 1.0363539
 
 _OCTAVE_SEED_MUL = 0x9E3779B9
 _OFFSET_SALT = 0x68E31DA4
@@ -269,8 +271,13 @@ def lattice(p, period=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     small = np.abs(flat) < _INT64_SAFE
     cell[small] = flat[small].astype(np.int64)
     # Huge cells: floor(p) is an exact integer in float64 and fmod/mod of it are exact.
+    # Untiled, the spec saturates floor(p) to the int64 range first (as the kernel's
+    # saturating conversion does): INT64_MAX = 2^63 - 1 is 0xFFFFFFFF modulo 2^32.
     big_mod = float(2**32) if period is None else float(period)
     cell[~small] = np.mod(flat[~small], big_mod).astype(np.int64)
+    if period is None:
+        cell[flat >= 2.0**63] = 0xFFFFFFFF
+        cell[flat < -(2.0**63)] = 0
     cell = cell.reshape(fl.shape)
 
     if period is None:
@@ -407,7 +414,7 @@ def perlin3(px, py, pz, seed, period=None) -> np.ndarray:
 
     z0 = lerp(lerp(d(0, 0, 0), d(1, 0, 0), u), lerp(d(0, 1, 0), d(1, 1, 0), u), v)
     z1 = lerp(lerp(d(0, 0, 1), d(1, 0, 1), u), lerp(d(0, 1, 1), d(1, 1, 1), u), v)
-    return lerp(z0, z1, w)
+    return lerp(z0, z1, w) * PERLIN3_NORM
 
 
 # --------------------------------------------------------------------------------------------
