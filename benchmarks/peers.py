@@ -53,8 +53,8 @@ def _import_fastnoisesimd() -> ModuleType:
 
 
 def _import_opensimplex() -> ModuleType:
-    # Without numba, opensimplex's array functions are pure-Python loops (~1e5 samples/s):
-    # too slow to benchmark at 2048^2, so the peer counts as missing.
+    # Without numba, opensimplex's array functions are pure-Python loops, orders of
+    # magnitude too slow to benchmark at 2048^2, so the peer counts as missing.
     importlib.import_module("numba")
     return importlib.import_module("opensimplex")
 
@@ -483,7 +483,7 @@ def _vips_eval(image: Any, shape: Shape, threads: int) -> np.ndarray:
     pyvips = _MODULES["pyvips"]
     pyvips.cache_set_max(0)
     pyvips.concurrency_set(threads)
-    if image.format != "float" or image.bands != 1:
+    if image.format != "float":
         image = image.cast("float")
     out = np.frombuffer(image.write_to_memory(), dtype=np.float32)
     return out.reshape(shape)

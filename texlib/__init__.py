@@ -13,6 +13,7 @@ device installed from PyPI) or any other OpenCL device.
 
 from __future__ import annotations
 
+from . import io
 from .errors import DeviceError, KernelBuildError, TexlibError
 from .field import (
     Field,
@@ -53,6 +54,7 @@ __all__ = [
     "fbm",
     "floor",
     "fract",
+    "io",
     "log",
     "marble",
     "maximum",

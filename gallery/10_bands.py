@@ -1,0 +1,8 @@
+"""Bands
+
+The digest's first formula panel: f(x, y) = (1 + sin(50 x)) / 2.
+"""
+
+import texlib as tl
+
+field = tl.bands(frequency=50)

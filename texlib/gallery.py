@@ -1,0 +1,155 @@
+"""The gallery: render every panel script and write an index page.
+
+A panel is a Python script in ``gallery/`` that defines ``field`` (a :class:`~texlib.Field`
+with values in [0, 1]); its docstring's first line is the title, the rest its definition.
+Scripts are found in the installed package (``texlib/gallery``) or in a checkout's
+``gallery/`` folder.
+"""
+
+from __future__ import annotations
+
+import html
+import os
+import runpy
+import time
+from dataclasses import dataclass
+from importlib.resources import files
+from pathlib import Path
+
+from .field import Field
+from .io import write_image
+
+__all__ = ["Panel", "build_gallery", "gallery_dir", "load_field", "panels"]
+
+
+def gallery_dir() -> Path:
+    """Return the folder of panel scripts (checkout first, then the installed copy)."""
+    repo = Path(__file__).resolve().parents[1] / "gallery"
+    installed = Path(str(files("texlib") / "gallery"))
+    for candidate in (repo, installed):
+        if candidate.is_dir() and any(candidate.glob("[0-9]*.py")):
+            return candidate
+    raise FileNotFoundError(f"gallery scripts not found in {repo} or {installed}")
+
+
+def load_field(path) -> tuple[Field, str]:
+    """Run the script at ``path`` and return ``(field, docstring)``.
+
+    Raises
+    ------
+    ValueError
+        If the script defines no ``field`` that is a texlib Field.
+    """
+    namespace = runpy.run_path(str(path), run_name="__texlib_panel__")
+    field = namespace.get("field")
+    if not isinstance(field, Field):
+        found = sorted(k for k, v in namespace.items() if isinstance(v, Field))
+        hint = f" (Fields it defines: {', '.join(found)})" if found else ""
+        raise ValueError(f"{path}: define the texture as a variable named `field`{hint}")
+    return field, (namespace.get("__doc__") or "").strip()
+
+
+@dataclass(frozen=True)
+class Panel:
+    """One rendered panel."""
+
+    name: str
+    title: str
+    definition: str
+    expression: str
+    image: str
+    seconds: float
+
+
+def panels():
+    """Return the panel scripts in display order."""
+    return sorted(gallery_dir().glob("[0-9]*.py"))
+
+
+def build_gallery(out_dir, *, size=512, progress=print):
+    """Render every panel to ``out_dir/<name>.png`` and write ``out_dir/index.html``.
+
+    Parameters
+    ----------
+    out_dir : path-like
+        Output folder (created if missing).
+    size : int
+        Side of each square panel in pixels.
+    progress : callable or None
+        Called with one line of text per panel.
+
+    Returns
+    -------
+    list of Panel
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    scripts = panels()
+    done = []
+    for i, script in enumerate(scripts, 1):
+        field, doc = load_field(script)
+        title, _, definition = doc.partition("\n")
+        field.render((8, 8))  # build (or fetch) the kernel outside the timing
+        start = time.perf_counter()
+        image = field.render((size, size))
+        seconds = time.perf_counter() - start
+        name = script.stem
+        write_image(out / f"{name}.png", image)
+        done.append(Panel(name, title.strip(), " ".join(definition.split()), field.describe(),
+                          f"{name}.png", seconds))
+        if progress:
+            progress(f"[{i:2d}/{len(scripts)}] {title.strip():24s} {seconds * 1e3:8.1f} ms")
+    write_image(out / "contact_sheet.png", _contact_sheet([out / p.image for p in done]))
+    _write_text(out / "index.html", _index_html(done, size))
+    return done
+
+
+def _contact_sheet(images, columns=4, side=160, gap=4):
+    """Tile the panels (downsampled by area averaging) into one grey image."""
+    import numpy as np
+
+    from .io import read_image
+
+    rows = -(-len(images) // columns)
+    sheet = np.ones((rows * (side + gap) + gap, columns * (side + gap) + gap), np.float32)
+    for i, path in enumerate(images):
+        img = read_image(path, dtype=np.float32)
+        img = img if img.ndim == 2 else img[..., :3].mean(axis=-1)
+        step = max(img.shape[0] // side, 1)
+        small = img[: side * step, : side * step].reshape(side, step, side, step).mean((1, 3))
+        r, c = divmod(i, columns)
+        top, left = gap + r * (side + gap), gap + c * (side + gap)
+        sheet[top : top + side, left : left + side] = small
+    return sheet
+
+
+def _index_html(done, size):
+    cards = "\n".join(
+        f"""  <figure>
+    <img src="{html.escape(p.image)}" width="256" height="256" alt="{html.escape(p.title)}">
+    <figcaption><b>{html.escape(p.title)}</b><br>{html.escape(p.definition)}<br>
+    <code>{html.escape(p.expression)}</code><br>
+    {size}x{size} in {p.seconds * 1e3:.1f} ms</figcaption>
+  </figure>"""
+        for p in done
+    )
+    return f"""<!doctype html>
+<html lang="en"><head><meta charset="utf-8"><title>texlib gallery</title>
+<style>body{{font-family:sans-serif;margin:2em}} figure{{display:inline-block;width:280px;
+vertical-align:top;margin:0 1em 2em 0}} code{{font-size:75%}}</style></head>
+<body><h1>texlib gallery</h1>
+<p>The panels of the lecture digest (section 3), each rendered by one fused OpenCL kernel;
+times are one {size}x{size} render after the kernel was built.</p>
+{cards}
+</body></html>
+"""
+
+
+def _write_text(path: Path, text: str):
+    """Write ``text`` to ``path`` atomically (temp file in the same folder, then replace)."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
