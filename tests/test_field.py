@@ -28,8 +28,7 @@ def test_coords_are_pixel_centres():
     assert_allclose(y.render(shape), Y, rtol=1e-7)
     region = (-2.0, 10.0, 3.0, 10.5)
     X, Y = _grid(shape, region)
-    assert_allclose(tl.stack(x, y).render(shape, region=region), np.stack([X, Y], -1),
-                    rtol=1e-7)
+    assert_allclose(tl.stack(x, y).render(shape, region=region), np.stack([X, Y], -1), rtol=1e-7)
 
 
 ARITHMETIC = [
@@ -154,12 +153,15 @@ def _marble_like():
     return tl.fbm(tl.perlin(scale=7, seed=3), octaves=5) * tl.cos(9 * y) + tl.marble(seed=4)
 
 
-@pytest.mark.parametrize(("shape", "block"), [
-    ((64, 64), (16, 32, 8, 48)),
-    ((100, 100), (30, 60, 20, 50)),
-    ((97, 61), (13, 71, 7, 40)),
-    ((120, 300), (0, 120, 150, 300)),
-])
+@pytest.mark.parametrize(
+    ("shape", "block"),
+    [
+        ((64, 64), (16, 32, 8, 48)),
+        ((100, 100), (30, 60, 20, 50)),
+        ((97, 61), (13, 71, 7, 40)),
+        ((120, 300), (0, 120, 150, 300)),
+    ],
+)
 def test_region_equals_the_same_pixels_of_the_whole_bit_for_bit(shape, block):
     field = _marble_like()
     whole = field.render(shape)
@@ -178,9 +180,13 @@ def test_tiles_assemble_into_the_whole_render():
     assembled = np.empty_like(whole)
     for r0 in range(0, rows, 30):
         for c0 in range(0, cols, 50):
-            region = (2.0 + c0 * pitch_x, -1.0 + r0 * pitch_y,
-                      2.0 + (c0 + 50) * pitch_x, -1.0 + (r0 + 30) * pitch_y)
-            assembled[r0:r0 + 30, c0:c0 + 50] = field.render((30, 50), region=region)
+            region = (
+                2.0 + c0 * pitch_x,
+                -1.0 + r0 * pitch_y,
+                2.0 + (c0 + 50) * pitch_x,
+                -1.0 + (r0 + 30) * pitch_y,
+            )
+            assembled[r0 : r0 + 30, c0 : c0 + 50] = field.render((30, 50), region=region)
     assert_array_equal(assembled, whole)
 
 
@@ -211,8 +217,9 @@ def test_stack_channels_and_broadcasting():
     assert_allclose(img[..., 2], 0.5)
     scaled = (rgb * 2 + tl.perlin(scale=3)).render((3, 4))
     noise = tl.perlin(scale=3).render((3, 4))
-    assert_allclose(scaled, np.stack([2 * X, 2 * Y, np.ones_like(X)], -1) + noise[..., None],
-                    atol=1e-6)
+    assert_allclose(
+        scaled, np.stack([2 * X, 2 * Y, np.ones_like(X)], -1) + noise[..., None], atol=1e-6
+    )
     rg = tl.stack(x, y) * tl.stack(y, x)
     assert_allclose(rg.render((3, 4)), np.stack([X * Y, X * Y], -1), rtol=1e-6)
     assert tl.stack(rg, x, 1).render((2, 2)).shape == (2, 2, 4)
@@ -235,8 +242,9 @@ def test_mismatched_channels_are_an_error():
 def test_render_dtype_and_precision_modes():
     field = tl.fbm(tl.perlin(scale=6, seed=2), octaves=5)
     shape = (40, 40)
-    want = ref.render_fractal("fbm", "perlin", shape, scale=6.0, seed=2, octaves=5,
-                              lacunarity=2.0, gain=0.5)
+    want = ref.render_fractal(
+        "fbm", "perlin", shape, scale=6.0, seed=2, octaves=5, lacunarity=2.0, gain=0.5
+    )
     f64 = field.render(shape, dtype=np.float64, precision="float64")
     assert f64.dtype == np.float64
     assert_allclose(f64, want, rtol=0, atol=1e-12)
@@ -263,8 +271,12 @@ def test_render_is_deterministic_across_processes():
         "(64, 64));"
         "import hashlib, sys; sys.stdout.write(hashlib.sha256(img.tobytes()).hexdigest())"
     )
-    digests = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                              check=True).stdout for _ in range(2)}
+    digests = {
+        subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        ).stdout
+        for _ in range(2)
+    }
     img = tl.marble(seed=5).render((64, 64)) + tl.fbm(tl.perlin(scale=9, seed=8)).render((64, 64))
     import hashlib
 
@@ -289,8 +301,17 @@ def test_bad_shapes(shape):
         tl.perlin().render(shape)
 
 
-@pytest.mark.parametrize("region", [(0, 0, 1), (0, 0, 0, 1), (1, 0, 0, 1), (0, 0, 1, float("nan")),
-                                    "abcd", (0, 0, float("inf"), 1)])
+@pytest.mark.parametrize(
+    "region",
+    [
+        (0, 0, 1),
+        (0, 0, 0, 1),
+        (1, 0, 0, 1),
+        (0, 0, 1, float("nan")),
+        "abcd",
+        (0, 0, float("inf"), 1),
+    ],
+)
 def test_bad_regions(region):
     with pytest.raises((ValueError, TypeError), match="region"):
         tl.perlin().render((4, 4), region=region)

@@ -74,17 +74,30 @@ def test_3d_generators_match_reference(seed):
     x, y = tl.coords()
     for z in (0.0, 0.371, -17.25):
         for name, field, want, atol in [
-            ("perlin3", tl.perlin(scale=2.5, seed=seed, at=(x, y, z)),
-             ref.perlin3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed), ATOL["perlin3"]),
-            ("value3 bilinear", tl.value_noise(scale=2.5, seed=seed, at=(x, y, z)),
-             ref.value3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed, "bilinear"),
-             ATOL["value_bilinear"]),
-            ("value3 bicubic", tl.value_noise(scale=2.5, seed=seed, interp="bicubic",
-                                              at=(x, y, z)),
-             ref.value3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed, "bicubic"),
-             ATOL["value_bicubic"]),
-            ("white3", tl.white_noise(scale=2.5, seed=seed, at=(x, y, z)),
-             ref.white3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed), 0.0),
+            (
+                "perlin3",
+                tl.perlin(scale=2.5, seed=seed, at=(x, y, z)),
+                ref.perlin3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed),
+                ATOL["perlin3"],
+            ),
+            (
+                "value3 bilinear",
+                tl.value_noise(scale=2.5, seed=seed, at=(x, y, z)),
+                ref.value3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed, "bilinear"),
+                ATOL["value_bilinear"],
+            ),
+            (
+                "value3 bicubic",
+                tl.value_noise(scale=2.5, seed=seed, interp="bicubic", at=(x, y, z)),
+                ref.value3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed, "bicubic"),
+                ATOL["value_bicubic"],
+            ),
+            (
+                "white3",
+                tl.white_noise(scale=2.5, seed=seed, at=(x, y, z)),
+                ref.white3(2.5 * xs, 2.5 * ys, np.full_like(xs, 2.5 * z), seed),
+                0.0,
+            ),
         ]:
             got = field.sample(xs, ys)
             assert_allclose(got, want, rtol=0, atol=atol, err_msg=name)
@@ -96,15 +109,28 @@ def test_3d_generators_match_reference(seed):
 
 @pytest.mark.parametrize("kind", ["fbm", "turbulence", "ridged"])
 @pytest.mark.parametrize("base", ["perlin", "value"])
-@pytest.mark.parametrize(("octaves", "lacunarity", "gain"), [(1, 2.0, 0.5), (8, 2.0, 0.5),
-                                                               (5, 2.7, 0.61)])
+@pytest.mark.parametrize(
+    ("octaves", "lacunarity", "gain"), [(1, 2.0, 0.5), (8, 2.0, 0.5), (5, 2.7, 0.61)]
+)
 def test_fractals_match_reference(kind, base, octaves, lacunarity, gain):
     shape, scale, seed = (45, 38), 3.0, 2376609660
-    noise = tl.perlin(scale=scale, seed=seed) if base == "perlin" else tl.value_noise(
-        scale=scale, seed=seed, interp="bicubic")
+    noise = (
+        tl.perlin(scale=scale, seed=seed)
+        if base == "perlin"
+        else tl.value_noise(scale=scale, seed=seed, interp="bicubic")
+    )
     got = getattr(tl, kind)(noise, octaves=octaves, lacunarity=lacunarity, gain=gain)
-    want = ref.render_fractal(kind, base, shape, scale=scale, seed=seed, octaves=octaves,
-                              lacunarity=lacunarity, gain=gain, interp="bicubic")
+    want = ref.render_fractal(
+        kind,
+        base,
+        shape,
+        scale=scale,
+        seed=seed,
+        octaves=octaves,
+        lacunarity=lacunarity,
+        gain=gain,
+        interp="bicubic",
+    )
     assert_allclose(got.render(shape), want, rtol=0, atol=ATOL["fractal"])
 
 
@@ -112,16 +138,26 @@ def test_fractal_of_3d_noise_matches_reference():
     x, y = tl.coords()
     xs, ys = _sample_points(3000, 5, 4.0)
     got = tl.fbm(tl.perlin(scale=3, seed=4, at=(x, y, 0.25)), octaves=6).sample(xs, ys)
-    want = ref.fractal(ref.perlin3, (3 * xs, 3 * ys, np.full_like(xs, 0.75)), 4,
-                       octaves=6, lacunarity=2.0, gain=0.5, kind="fbm")
+    want = ref.fractal(
+        ref.perlin3,
+        (3 * xs, 3 * ys, np.full_like(xs, 0.75)),
+        4,
+        octaves=6,
+        lacunarity=2.0,
+        gain=0.5,
+        kind="fbm",
+    )
     assert_allclose(got, want, rtol=0, atol=ATOL["fractal"])
 
 
-@pytest.mark.parametrize("make", [
-    lambda: tl.perlin(scale=5, seed=3),
-    lambda: tl.value_noise(scale=5, seed=3, interp="bicubic"),
-    lambda: tl.white_noise(scale=5, seed=3),
-])
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: tl.perlin(scale=5, seed=3),
+        lambda: tl.value_noise(scale=5, seed=3, interp="bicubic"),
+        lambda: tl.white_noise(scale=5, seed=3),
+    ],
+)
 def test_fbm_with_one_octave_equals_its_base_bit_for_bit(make):
     base = make()
     assert_array_equal(tl.fbm(base, octaves=1).render((31, 29)), base.render((31, 29)))
@@ -209,14 +245,17 @@ def test_bilinear_value_noise_is_linear_along_lattice_lines():
         assert_allclose(line, line[0] + t * (line[-1] - line[0]), atol=1e-6)
 
 
-@pytest.mark.parametrize("make", [
-    lambda: tl.perlin(scale=6, seed=1, tileable=True),
-    lambda: tl.value_noise(scale=6, seed=1, tileable=True),
-    lambda: tl.value_noise(scale=6, seed=1, interp="bicubic", tileable=True),
-    lambda: tl.white_noise(scale=6, seed=1, tileable=True),
-    lambda: tl.fbm(tl.perlin(scale=3, seed=1, tileable=True), octaves=6),
-    lambda: tl.ridged(tl.value_noise(scale=3, seed=1, tileable=True), octaves=4, lacunarity=3),
-])
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: tl.perlin(scale=6, seed=1, tileable=True),
+        lambda: tl.value_noise(scale=6, seed=1, tileable=True),
+        lambda: tl.value_noise(scale=6, seed=1, interp="bicubic", tileable=True),
+        lambda: tl.white_noise(scale=6, seed=1, tileable=True),
+        lambda: tl.fbm(tl.perlin(scale=3, seed=1, tileable=True), octaves=6),
+        lambda: tl.ridged(tl.value_noise(scale=3, seed=1, tileable=True), octaves=4, lacunarity=3),
+    ],
+)
 def test_tileable_noise_equals_itself_shifted_by_one(make):
     field = make()
     rng = np.random.default_rng(1)

@@ -53,6 +53,10 @@ class DeviceFacts:
         True on CPU devices; texlib then lets kernels write straight into NumPy arrays.
     correctly_rounded_divide_sqrt : bool
         Whether ``-cl-fp32-correctly-rounded-divide-sqrt`` is supported (float32 mode uses it).
+    grid_local_size, points_local_size : tuple of int or None
+        Work-group shapes for the 2D grid and 1D points kernels. PoCL compiles a kernel once
+        per work-group shape (about 0.1 s each), so CPU devices get one fixed shape for every
+        render size; other devices let the driver choose (None).
     """
 
     name: str
@@ -63,6 +67,8 @@ class DeviceFacts:
     vector_width_double: int
     host_unified_memory: bool
     correctly_rounded_divide_sqrt: bool
+    grid_local_size: tuple | None
+    points_local_size: tuple | None
 
 
 def list_devices():
@@ -174,6 +180,7 @@ def device_facts(device):
     """Return the :class:`DeviceFacts` of a ``pyopencl.Device``."""
     fp64 = "cl_khr_fp64" in device.extensions or bool(device.double_fp_config)
     rounded = cl.device_fp_config.CORRECTLY_ROUNDED_DIVIDE_SQRT
+    cpu = bool(device.type & cl.device_type.CPU)
     return DeviceFacts(
         name=device.name.strip(),
         platform=device.platform.name.strip(),
@@ -183,6 +190,8 @@ def device_facts(device):
         vector_width_double=_width(device.preferred_vector_width_double) if fp64 else 1,
         host_unified_memory=bool(device.host_unified_memory),
         correctly_rounded_divide_sqrt=bool(device.single_fp_config & rounded),
+        grid_local_size=(4, 4) if cpu else None,
+        points_local_size=(16,) if cpu else None,
     )
 
 

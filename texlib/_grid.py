@@ -74,11 +74,7 @@ def check_region(region):
         raise TypeError(f"region must be a tuple (x0, y0, x1, y1), got {region!r}") from None
     if len(values) != 4:
         raise TypeError(f"region must be a tuple (x0, y0, x1, y1), got {region!r}")
-    x0, y0, x1, y1 = (
-        check_real(f"region[{i}]", v) for i, v in enumerate(values)
-    )
+    x0, y0, x1, y1 = (check_real(f"region[{i}]", v) for i, v in enumerate(values))
     if not (x1 > x0 and y1 > y0):
-        raise ValueError(
-            f"region must have x1 > x0 and y1 > y0, got (x0, y0, x1, y1) = {values!r}"
-        )
+        raise ValueError(f"region must have x1 > x0 and y1 > y0, got (x0, y0, x1, y1) = {values!r}")
     return (x0, y0, x1, y1)

@@ -141,9 +141,7 @@ def launch(queue, kernel, global_size, *args, local_size=None, wait=True):
     ``local_size`` when one is given: every kernel guards its own bounds) and, by default,
     wait for it. Returns the event."""
     if local_size is not None:
-        global_size = tuple(
-            -(-g // n) * n for g, n in zip(global_size, local_size, strict=True)
-        )
+        global_size = tuple(-(-g // n) * n for g, n in zip(global_size, local_size, strict=True))
     event = kernel(queue, tuple(int(g) for g in global_size), local_size, *args)
     if wait:
         event.wait()

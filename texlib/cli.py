@@ -47,10 +47,14 @@ def cmd_info(_args):
     print(f"platform        {facts.platform}")
     print(f"device          {facts.name}")
     print(f"OpenCL version  {facts.version}")
-    print(f"fp64            {'yes' if facts.fp64 else 'no'} (coordinates in "
-          f"{'double' if facts.fp64 else 'float: no huge-coordinate guarantee'})")
-    print(f"vector width    {facts.vector_width} pixels per work-item (float), "
-          f"{facts.vector_width_double} (double)")
+    print(
+        f"fp64            {'yes' if facts.fp64 else 'no'} (coordinates in "
+        f"{'double' if facts.fp64 else 'float: no huge-coordinate guarantee'})"
+    )
+    print(
+        f"vector width    {facts.vector_width} pixels per work-item (float), "
+        f"{facts.vector_width_double} (double)"
+    )
     print(f"zero-copy       {'yes' if facts.host_unified_memory else 'no'}")
     if facts.platform == "Portable Computing Language":
         print(f"kernel cache    {_pocl_cache_dir()} (PoCL's; set POCL_CACHE_DIR to move it)")
@@ -68,8 +72,10 @@ def cmd_gallery(args):
 
     start = time.perf_counter()
     done = build_gallery(args.out, size=args.size)
-    print(f"wrote {len(done)} panels and {Path(args.out) / 'index.html'} "
-          f"in {time.perf_counter() - start:.1f} s")
+    print(
+        f"wrote {len(done)} panels and {Path(args.out) / 'index.html'} "
+        f"in {time.perf_counter() - start:.1f} s"
+    )
     return 0
 
 
@@ -101,16 +107,25 @@ def build_parser():
     gallery.set_defaults(run=cmd_gallery)
     render = sub.add_parser("render", help="render the `field` a Python file defines")
     render.add_argument("file", help="a Python file that defines `field`")
-    render.add_argument("-o", "--output", required=True,
-                        help="image file: .png, .tif/.tiff or .exr")
-    render.add_argument("--size", type=_size, default=(1024, 1024),
-                        help="WIDTHxHEIGHT in pixels (1024x1024)")
-    render.add_argument("--region", type=_region, default=None,
-                        help="x0,y0,x1,y1 in texture coordinates (the unit square)")
-    render.add_argument("--precision", choices=("float32", "fast", "float64"),
-                        default="float32")
-    render.add_argument("--bits", type=int, default=None,
-                        help="bits per channel (PNG 8/16, TIFF 8/16/32, EXR 16/32)")
+    render.add_argument(
+        "-o", "--output", required=True, help="image file: .png, .tif/.tiff or .exr"
+    )
+    render.add_argument(
+        "--size", type=_size, default=(1024, 1024), help="WIDTHxHEIGHT in pixels (1024x1024)"
+    )
+    render.add_argument(
+        "--region",
+        type=_region,
+        default=None,
+        help="x0,y0,x1,y1 in texture coordinates (the unit square)",
+    )
+    render.add_argument("--precision", choices=("float32", "fast", "float64"), default="float32")
+    render.add_argument(
+        "--bits",
+        type=int,
+        default=None,
+        help="bits per channel (PNG 8/16, TIFF 8/16/32, EXR 16/32)",
+    )
     render.set_defaults(run=cmd_render)
     return parser
 

@@ -137,6 +137,7 @@ class Generated:
     channels: int
     options: tuple
     width: int
+    facts: object
     coord_dtype: np.dtype
     out_dtype: np.dtype
 
@@ -222,6 +223,7 @@ def generate(root, facts, precision, out_dtype):
         channels=result.channels,
         options=options,
         width=width,
+        facts=facts,
         coord_dtype=np.dtype(np.float64 if coord_double else np.float32),
         out_dtype=np.dtype(out_dtype),
     )

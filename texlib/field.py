@@ -179,10 +179,21 @@ class Field:
         with _OutputBuffer(queue, out) as buf:
             reals, uints = self._param_buffers(queue.context, gen)
             launch(
-                queue, kernels.grid, (-(-cols // gen.width), rows),
-                buf.buffer, np.int32(rows), np.int32(cols), np.int64(gx.offset),
-                np.int64(gy.offset), coord(gx.origin), coord(gy.origin), coord(gx.pitch),
-                coord(gy.pitch), reals, uints,
+                queue,
+                kernels.grid,
+                (-(-cols // gen.width), rows),
+                buf.buffer,
+                np.int32(rows),
+                np.int32(cols),
+                np.int64(gx.offset),
+                np.int64(gy.offset),
+                coord(gx.origin),
+                coord(gy.origin),
+                coord(gx.pitch),
+                coord(gy.pitch),
+                reals,
+                uints,
+                local_size=gen.facts.grid_local_size,
             )
         return out
 
@@ -219,13 +230,20 @@ class Field:
         mf = cl.mem_flags
         with _OutputBuffer(queue, out) as buf:
             xb, yb = (
-                cl.Buffer(queue.context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=c)
-                for c in coords
+                cl.Buffer(queue.context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=c) for c in coords
             )
             reals, uints = self._param_buffers(queue.context, gen)
             launch(
-                queue, kernels.points, (padded // gen.width,),
-                buf.buffer, np.int32(padded), xb, yb, reals, uints,
+                queue,
+                kernels.points,
+                (padded // gen.width,),
+                buf.buffer,
+                np.int32(padded),
+                xb,
+                yb,
+                reals,
+                uints,
+                local_size=gen.facts.points_local_size,
             )
         result = out[:n].reshape(shape + ((gen.channels,) if gen.channels > 1 else ()))
         return result.copy() if n < padded else result
@@ -324,8 +342,13 @@ class _OutputBuffer:
         if exc_type is None:
             if self.zero_copy:
                 mapped, _ = cl.enqueue_map_buffer(
-                    self.queue, self.buffer, cl.map_flags.READ, 0, self.out.shape,
-                    self.out.dtype, is_blocking=True,
+                    self.queue,
+                    self.buffer,
+                    cl.map_flags.READ,
+                    0,
+                    self.out.shape,
+                    self.out.dtype,
+                    is_blocking=True,
                 )
                 mapped.base.release(self.queue)
             else:
@@ -401,8 +424,9 @@ def _broadcast_channels(op, fields, names):
     channels = {f.channels for f in fields} - {1}
     if len(channels) > 1:
         listed = ", ".join(f"{n} has {f.channels}" for n, f in zip(names, fields, strict=True))
-        raise ValueError(f"{op}: fields of mismatched channels ({listed}); channel counts "
-                         f"must be equal or 1")
+        raise ValueError(
+            f"{op}: fields of mismatched channels ({listed}); channel counts must be equal or 1"
+        )
     return channels.pop() if channels else 1
 
 

@@ -95,8 +95,16 @@ def build_gallery(out_dir, *, size=512, progress=print):
         seconds = time.perf_counter() - start
         name = script.stem
         write_image(out / f"{name}.png", image)
-        done.append(Panel(name, title.strip(), " ".join(definition.split()), field.describe(),
-                          f"{name}.png", seconds))
+        done.append(
+            Panel(
+                name,
+                title.strip(),
+                " ".join(definition.split()),
+                field.describe(),
+                f"{name}.png",
+                seconds,
+            )
+        )
         if progress:
             progress(f"[{i:2d}/{len(scripts)}] {title.strip():24s} {seconds * 1e3:8.1f} ms")
     write_image(out / "contact_sheet.png", _contact_sheet([out / p.image for p in done]))
@@ -115,11 +123,12 @@ def _contact_sheet(images, columns=4, side=160, gap=4):
     for i, path in enumerate(images):
         img = read_image(path, dtype=np.float32)
         img = img if img.ndim == 2 else img[..., :3].mean(axis=-1)
-        step = max(img.shape[0] // side, 1)
-        small = img[: side * step, : side * step].reshape(side, step, side, step).mean((1, 3))
+        step = max(min(img.shape[:2]) // side, 1)
+        n = min(side, min(img.shape[:2]) // step)
+        small = img[: n * step, : n * step].reshape(n, step, n, step).mean((1, 3))
         r, c = divmod(i, columns)
         top, left = gap + r * (side + gap), gap + c * (side + gap)
-        sheet[top : top + side, left : left + side] = small
+        sheet[top : top + n, left : left + n] = small
     return sheet
 
 

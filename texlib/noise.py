@@ -60,8 +60,9 @@ class Generator(Field):
         self.kind = kind
         self.inputs = at
         self.dims = len(at)
-        self.function = f"{function}{self.dims}" if kind != "value" else function.format(
-            d=self.dims)
+        self.function = (
+            f"{function}{self.dims}" if kind != "value" else function.format(d=self.dims)
+        )
         self.includes = (source,)
         self.scale, self.seed, self.tileable = scale, seed, tileable
 
@@ -73,9 +74,7 @@ class Generator(Field):
 
     def lattice_positions(self, em, args, scale):
         """Emit ``scale * at`` per axis in coordinate precision; return the variable names."""
-        return [
-            em.declare("coord", f"{em.as_coord(a.kind, a.exprs[0])} * {scale}") for a in args
-        ]
+        return [em.declare("coord", f"{em.as_coord(a.kind, a.exprs[0])} * {scale}") for a in args]
 
     def emit(self, em, args, reals, uints):
         pos = self.lattice_positions(em, args, reals[0])
@@ -131,8 +130,9 @@ def perlin(*, scale=1.0, seed=0, tileable=False, at=None):
     (64, 64)
     """
     scale, seed = _check_common(scale, seed, tileable)
-    return Generator("perlin", "tl_perlin", "noise/gradient.cl", _check_at(at), scale, seed,
-                     tileable)
+    return Generator(
+        "perlin", "tl_perlin", "noise/gradient.cl", _check_at(at), scale, seed, tileable
+    )
 
 
 def value_noise(*, scale=1.0, seed=0, interp="bilinear", tileable=False, at=None):
@@ -201,8 +201,7 @@ def white_noise(*, scale=1.0, seed=0, tileable=False, at=None):
     True
     """
     scale, seed = _check_common(scale, seed, tileable)
-    return Generator("white", "tl_white", "noise/white.cl", _check_at(at), scale, seed,
-                     tileable)
+    return Generator("white", "tl_white", "noise/white.cl", _check_at(at), scale, seed, tileable)
 
 
 class Fractal(Field):
@@ -232,8 +231,10 @@ class Fractal(Field):
         out = em.fresh()
         em.line(f"realv {out};")
         em.line("{")
-        em.line(f"    coord_t freq = (coord_t)1, period = "
-                f"{scale if self.base.tileable else '(coord_t)0'};")
+        em.line(
+            f"    coord_t freq = (coord_t)1, period = "
+            f"{scale if self.base.tileable else '(coord_t)0'};"
+        )
         em.line("    real_t amp = (real_t)1, norm = (real_t)0;")
         em.line("    realv acc = (realv)((real_t)0), prev = (realv)((real_t)1);")
         em.line(f"    for (int k = 0; k < (int){octaves}; ++k) {{")
@@ -261,8 +262,10 @@ class Fractal(Field):
         return codegen.Val("real", (out,))
 
     def describe(self):
-        return (f"{self.kind}({self.base.describe()}, octaves={self.octaves}, "
-                f"lacunarity={self.lacunarity:g}, gain={self.gain:g})")
+        return (
+            f"{self.kind}({self.base.describe()}, octaves={self.octaves}, "
+            f"lacunarity={self.lacunarity:g}, gain={self.gain:g})"
+        )
 
 
 def _fractal(kind, noise, octaves, lacunarity, gain):

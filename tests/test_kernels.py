@@ -1,0 +1,134 @@
+"""Kernel loader, build errors, device choice."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pyopencl as cl
+import pytest
+
+import texlib as tl
+from texlib import _device, _kernels
+from texlib.errors import DeviceError, KernelBuildError
+
+
+def test_includes_are_inlined_once_with_line_markers():
+    source = _kernels.load_source("noise/gradient.cl")
+    assert "#include" not in source
+    # common/types.cl is included by hash.cl, interp.cl and lattice.cl but appears once
+    assert source.count('#line 1 "common/types.cl"') == 1
+    assert source.count("typedef TL_V(float) floatv;") == 1
+    assert '#line 1 "noise/gradient.cl"' in source
+    # after an inlined include, the marker returns to the including file's next line
+    lines = (_kernels.kernels_dir() / "noise/gradient.cl").read_text().splitlines()
+    first_include = next(i for i, line in enumerate(lines) if line.startswith("#include"))
+    assert f'#line {first_include + 2} "noise/gradient.cl"' in source
+
+
+def test_missing_include_names_the_file():
+    with pytest.raises(tl.TexlibError, match=r"nope/missing\.cl"):
+        _kernels.inline_includes('#include "nope/missing.cl"\n', "<test>")
+
+
+def test_build_error_carries_origin_options_device_and_log():
+    ctx = _device.default_context()
+    bad = "__kernel void broken(__global float *out) { out[0] = undefined_name; }"
+    with pytest.raises(KernelBuildError) as info:
+        _kernels.build_program(ctx, bad, ("-cl-mad-enable",), origin="raster/broken.cl")
+    err = info.value
+    assert err.origin == "raster/broken.cl"
+    assert err.options == ("-cl-mad-enable",)
+    assert err.device == ctx.devices[0].name.strip()
+    assert "undefined_name" in err.log
+    assert os.path.exists(err.source_path)
+    with open(err.source_path) as saved:
+        assert saved.read() == bad
+    message = str(err)
+    assert "raster/broken.cl" in message and "-cl-mad-enable" in message
+    assert "undefined_name" in message
+
+
+def test_programs_are_memoised_per_context():
+    ctx = _device.default_context()
+    src = "__kernel void ok(__global float *out) { out[0] = 1.0f; }"
+    first = _kernels.build_program(ctx, src)
+    count = _kernels.build_count()
+    assert _kernels.build_program(ctx, src) is first
+    assert _kernels.build_count() == count
+    other = cl.Context(ctx.devices)
+    assert _kernels.build_program(other, src) is not first
+
+
+def test_render_on_an_explicit_context_and_queue():
+    ctx = cl.Context(_device.default_context().devices)
+    queue = cl.CommandQueue(ctx)
+    field = tl.perlin(scale=3, seed=2)
+    want = field.render((8, 8))
+    assert (field.render((8, 8), ctx=ctx) == want).all()
+    assert (field.render((8, 8), ctx=queue) == want).all()
+
+
+def _run(code, **env):
+    full = {key: v for key, v in os.environ.items() if key != "PYOPENCL_CTX"} | env
+    return subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=full, check=False
+    )
+
+
+def test_texlib_device_selects_by_index_and_name():
+    code = "import texlib._device as d; print(d.default_context().devices[0].name)"
+    name = _device.default_context().devices[0].name
+    assert _run(code, TEXLIB_DEVICE="0:0").stdout.strip() == name
+    assert _run(code, TEXLIB_DEVICE="pthread").stdout.strip() == name
+
+
+def test_unknown_device_is_a_device_error_listing_platforms_and_the_fix():
+    code = (
+        "import texlib as tl\n"
+        "try:\n    tl.perlin().render((2, 2))\n"
+        "except tl.DeviceError as e:\n    print('DeviceError:', e)\n"
+    )
+    out = _run(code, TEXLIB_DEVICE="no-such-device").stdout
+    assert "DeviceError" in out
+    assert "no-such-device" in out
+    assert "Portable Computing Language" in out  # the platforms found
+    assert "pocl-binary-distribution" in out  # how to fix it
+
+
+def test_no_platform_is_a_device_error(monkeypatch):
+    def no_platforms():
+        raise cl.LogicError("clGetPlatformIDs failed: PLATFORM_NOT_FOUND_KHR")
+
+    monkeypatch.setattr(cl, "get_platforms", no_platforms)
+    with pytest.raises(DeviceError, match="No OpenCL platform was found"):
+        _device._pick_device()
+
+
+def test_device_facts_of_the_default_device():
+    facts = _device.context_facts(_device.default_context())
+    assert facts.vector_width in (1, 2, 4, 8, 16)
+    assert isinstance(facts.fp64, bool)
+    assert facts.name
+
+
+def test_float_coordinate_fallback_without_fp64(monkeypatch):
+    # a device without fp64 carries coordinates in float: still correct near the origin
+    from reference import noise as ref
+
+    facts = _device.context_facts(_device.default_context())
+    monkeypatch.setattr(
+        _device, "context_facts", lambda ctx: facts.__class__(**{**facts.__dict__, "fp64": False})
+    )
+    import texlib.field as field_module
+
+    monkeypatch.setattr(field_module, "context_facts", _device.context_facts)
+    got = tl.fbm(tl.perlin(scale=8, seed=3), octaves=4).render((32, 32))
+    want = ref.render_fractal(
+        "fbm", "perlin", (32, 32), scale=8.0, seed=3, octaves=4, lacunarity=2.0, gain=0.5
+    )
+    assert abs(got - want).max() < 2e-5
+    assert "#define TL_COORD_DOUBLE 0" in tl.show_source(tl.perlin())
+    with pytest.raises(ValueError, match="fp64"):
+        tl.perlin().render((4, 4), precision="float64")
