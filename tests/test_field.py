@@ -106,7 +106,7 @@ def test_fused_graph_equals_node_by_node_evaluation():
 def test_shared_node_is_computed_once_and_equals_its_copy():
     n = tl.perlin(scale=4, seed=2)
     shared = n * n + n
-    body = tl.show_source(shared).split("inline void tl_field")[1]
+    body = tl.show_source(shared).split("void tl_field(")[1]
     assert body.count("tl_perlin2(") == 1
     copy = tl.perlin(scale=4, seed=2) * tl.perlin(scale=4, seed=2) + tl.perlin(scale=4, seed=2)
     assert_array_equal(shared.render((20, 20)), copy.render((20, 20)))
@@ -289,7 +289,7 @@ def test_show_source_is_readable_opencl():
     assert "__kernel void field_grid" in source
     assert '#line 1 "noise/gradient.cl"' in source
     assert "#pragma OPENCL FP_CONTRACT OFF" in source
-    assert "50" not in source.split("inline void tl_field")[1].split("}")[0]  # numbers are args
+    assert "50" not in source.split("void tl_field(")[1].split("}")[0]  # numbers are args
 
 
 # ---- bad input ------------------------------------------------------------------------------

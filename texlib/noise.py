@@ -245,11 +245,12 @@ class Fractal(Field):
         if self.kind == "fbm":
             em.line("        acc += amp * n;")
         elif self.kind == "turbulence":
-            em.line("        acc += amp * fabs(n);")
+            em.line("        acc += amp * TL_FABS(n);")
         else:  # ridged: each octave damped where the previous one is low
-            em.line("        realv s = (real_t)1 - fabs(n);")
+            em.line("        realv s = (real_t)1 - TL_FABS(n);")
             em.line("        if (k > 0)")
-            em.line("            s *= fmin(fmax((real_t)2 * prev, (real_t)0), (real_t)1);")
+            em.line("            s *= TL_FMIN(TL_FMAX((real_t)2 * prev, (realv)((real_t)0)),")
+            em.line("                         (realv)((real_t)1));")
             em.line("        prev = s;")
             em.line("        acc += amp * s;")
         em.line("        norm += amp;")

@@ -27,6 +27,7 @@ inline void tl_catmull_rom(realv t, realv *wm, realv *w0, realv *w1, realv *w2)
 // Hermite step between edge0 and edge1: 0 below, 1 above, 3t^2 - 2t^3 between.
 inline realv tl_smoothstep(realv edge0, realv edge1, realv x)
 {
-    realv t = fmin(fmax((x - edge0) / (edge1 - edge0), (real_t)0), (real_t)1);
+    const realv zero = (realv)((real_t)0), one = (realv)((real_t)1);
+    realv t = TL_FMIN(TL_FMAX((x - edge0) / (edge1 - edge0), zero), one);
     return t * t * ((real_t)3 - (real_t)2 * t);
 }

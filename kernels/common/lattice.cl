@@ -1,59 +1,75 @@
 // common/lattice.cl -- split lattice positions into integer cells and fractions.
 //
-// docs/noise_spec.md section 3: cell = floor(p) (modulo 2^32, or modulo the tile period P),
-// f = p - floor(p) in [0, 1). The split happens in coord_t (double on fp64 devices) and only
-// the fraction is rounded to real_t, so a lattice position of 1e9 keeps as many fraction bits
-// as one near the origin (DESIGN decision 3). floor(p) goes to a cell index via a saturating
-// long conversion (never an out-of-range float-to-int cast, which is undefined) and then to
-// uint, which wraps modulo 2^32 as C99 integer conversions do: the untiled lattice has period
-// 2^32 cells. Tiled cells are reduced modulo P in exact integer-valued coord_t arithmetic.
+// docs/noise_spec.md section 3: cell = floor(p) (saturated to int64, then modulo 2^32, or
+// modulo the tile period P), f = p - floor(p) in [0, 1].
+//
+// Precision (DESIGN decision 3): the split happens in coord_t (double on fp64 devices) and
+// only the fraction is rounded to real_t, so a lattice position of 1e9 keeps as many fraction
+// bits as one near the origin.
+//
+// Speed: PoCL's double floor() and fabs() are out-of-line library calls that run at a
+// fraction of the vector rate, so floor is built from a saturating truncation (one vector
+// instruction): i = trunc(p), d = p - i is exact in coord_t (the fractional bits of p),
+// rounded once to real_t; a negative d means floor = i - 1 and f = d + 1. Saturation (never
+// an out-of-range float-to-int cast, which is undefined) pins |p| >= 2^63 to the int64 limits,
+// where the difference exceeds 1 and the fraction is 0 (p is an integer there). The cell
+// wraps modulo 2^32 by the C99 long-to-uint conversion: the untiled lattice has period 2^32.
+// Tiled positions are first reduced to (-P, P) by an exact p - P trunc(p / P) (|p| < 2^53),
+// then the cells are wrapped in integer arithmetic.
 
 #include "common/types.cl"
 
-// v mod P in [0, P) for integer-valued v (exact while |v| < 2^53 in double).
-inline coordv _tl_wrap(coordv v, coord_t period)
+#if TL_REAL_DOUBLE
+#define _TL_IMASK(m) TL_CONVERT(int, m)
+#else
+#define _TL_IMASK(m) (m)
+#endif
+
+// floor split of p: cell (as a wrapping uint) and fraction.
+inline void _tl_split(coordv p, uintv *cell, realv *f)
 {
-    coordv w = v - period * floor(v / period);
-    w = TL_SELECT(w, w + period, w < (coord_t)0);
-    return TL_SELECT(w, w - period, w >= period);
+    longv i = TL_CONVERT_SAT(long, p);
+    realv d = TL_REAL(p - TL_COORD(i));
+    intv huge = _TL_IMASK(d > (real_t)1 || d < (real_t)-1);
+    intv neg = _TL_IMASK(d < (real_t)0) & ~huge;
+    *cell = TL_SELECT(TL_CONVERT(uint, i), TL_CONVERT(uint, i) - 1u, neg);
+    d = TL_SELECT(d, d + (real_t)1, TL_RMASK(neg));
+    *f = TL_SELECT(d, (realv)((real_t)0), TL_RMASK(huge));
 }
 
-inline uintv _tl_cell(coordv integral)
+// Tiled: cell of p modulo period (an integer in [1, 2^31]) in [0, period).
+inline void _tl_split_tiled(coordv p, coord_t period, uintv *cell, realv *f)
 {
-    return TL_CONVERT(uint, TL_CONVERT_SAT(long, integral));
+    coordv q = TL_COORD(TL_CONVERT_SAT(long, p / period));
+    _tl_split(p - period * q, cell, f);
+    // the reduced position lies in (-period, period): negative cells move up one period
+    uint per = (uint)period;
+    *cell = TL_SELECT(*cell, *cell + per, TL_AS(int, *cell) < 0);
+}
+
+inline uintv _tl_next(uintv cell, coord_t period)
+{
+    uintv next = cell + 1u;
+    return period > (coord_t)0 ? TL_SELECT(next, (uintv)0u, next == (uint)period) : next;
 }
 
 // Cells cell and cell+1 of p (wrapped when period > 0) and the fraction.
 inline void tl_lattice2(coordv p, coord_t period, uintv *c0, uintv *c1, realv *f)
 {
-    coordv fl = floor(p);
-    *f = TL_REAL(p - fl);
-    if (period > (coord_t)0) {
-        fl = _tl_wrap(fl, period);
-        *c0 = _tl_cell(fl);
-        *c1 = _tl_cell(_tl_wrap(fl + (coord_t)1, period));
-    } else {
-        *c0 = _tl_cell(fl);
-        *c1 = *c0 + 1u;
-    }
+    if (period > (coord_t)0)
+        _tl_split_tiled(p, period, c0, f);
+    else
+        _tl_split(p, c0, f);
+    *c1 = _tl_next(*c0, period);
 }
 
 // Cells cell-1 .. cell+2 of p (wrapped when period > 0) and the fraction, for 4-tap kernels.
 inline void tl_lattice4(coordv p, coord_t period, uintv *cm, uintv *c0, uintv *c1, uintv *c2,
                         realv *f)
 {
-    coordv fl = floor(p);
-    *f = TL_REAL(p - fl);
-    if (period > (coord_t)0) {
-        fl = _tl_wrap(fl, period);
-        *cm = _tl_cell(_tl_wrap(fl - (coord_t)1, period));
-        *c0 = _tl_cell(fl);
-        *c1 = _tl_cell(_tl_wrap(fl + (coord_t)1, period));
-        *c2 = _tl_cell(_tl_wrap(fl + (coord_t)2, period));
-    } else {
-        *c0 = _tl_cell(fl);
-        *cm = *c0 - 1u;
-        *c1 = *c0 + 1u;
-        *c2 = *c0 + 2u;
-    }
+    tl_lattice2(p, period, c0, c1, f);
+    *c2 = _tl_next(*c1, period);
+    *cm = *c0 - 1u;
+    if (period > (coord_t)0)
+        *cm = TL_SELECT(*cm, (uintv)((uint)period - 1u), *c0 == 0u);
 }

@@ -40,6 +40,8 @@
 // Element-wise conversion of a vector (or scalar when TL_W == 1) to element type t.
 #define TL_CONVERT(t, x) TL_CAT(convert_, TL_V(t))(x)
 #define TL_CONVERT_SAT(t, x) TL_CAT(TL_CAT(convert_, TL_V(t)), _sat)(x)
+// Reinterpretation of the bits as element type t (same size).
+#define TL_AS(t, x) TL_CAT(as_, TL_V(t))(x)
 
 typedef TL_V(float) floatv;
 typedef TL_V(int) intv;
@@ -74,13 +76,22 @@ typedef intv cmaskv;
 #define TL_CMASK(m) (m)
 #endif
 
-// select(a, b, m): b where m is set. Scalar comparisons yield int (0/1), which select() cannot
-// pair with double, so the scalar build uses the conditional operator instead.
-#if TL_W == 1
+// select(a, b, m): b where m is set (the mask's MSB for vectors, non-zero for scalars).
+// Written as the conditional operator, which OpenCL C applies per component to vectors:
+// PoCL compiles its select() builtin as an out-of-line call, which cost 2.5x in the noise
+// kernels, whereas ?: becomes one blend instruction. For the same reason fabs/fmin/fmax of
+// realv/coordv values are written out below instead of calling the builtins.
 #define TL_SELECT(a, b, m) ((m) ? (b) : (a))
+
+// |x| by clearing the sign bit (exactly fabs, including -0 and NaN).
+#if TL_REAL_DOUBLE
+#define TL_FABS(x) TL_AS(double, TL_AS(ulong, x) & 0x7FFFFFFFFFFFFFFFul)
 #else
-#define TL_SELECT(a, b, m) select((a), (b), (m))
+#define TL_FABS(x) TL_AS(float, TL_AS(uint, x) & 0x7FFFFFFFu)
 #endif
+// fmin/fmax semantics (a NaN operand yields the other operand), for realv operands.
+#define TL_FMIN(a, b) TL_SELECT((a), (b), (b) < (a) || (a) != (a))
+#define TL_FMAX(a, b) TL_SELECT((a), (b), (b) > (a) || (a) != (a))
 
 #if TL_FAST && !TL_REAL_DOUBLE
 #define TL_SIN native_sin

@@ -53,7 +53,7 @@ __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
     const coordv y = (coordv)(y0 + ((coord_t)(gy + r) + (coord_t)0.5) * dy);
     realv v[TL_CHANNELS];
     tl_field(x, y, P, U, v);
-    _tl_store(out, (long)r * cols + c0, min(TL_W, cols - c0), v);
+    _tl_store(out, (long)r * cols + c0, cols - c0 < TL_W ? cols - c0 : TL_W, v);
 }
 
 __kernel void field_points(__global tl_out_t *out, const int n, __global const coord_t *xs,
