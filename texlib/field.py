@@ -20,6 +20,7 @@ import numpy as np
 import pyopencl as cl
 
 from . import codegen
+from ._buffers import OutputBuffer, aligned_empty
 from ._device import context_facts, get_queue
 from ._grid import axis_grid, check_region
 from ._kernels import launch
@@ -173,10 +174,10 @@ class Field:
         queue, gen = self._compile(ctx, precision, dtype)
         gx, gy = axis_grid(x0, x1, cols), axis_grid(y0, y1, rows)
         out_shape = (rows, cols) if gen.channels == 1 else (rows, cols, gen.channels)
-        out = _aligned_empty(out_shape, gen.out_dtype)
+        out = aligned_empty(out_shape, gen.out_dtype)
         coord = gen.coord_dtype.type
         kernels = codegen.kernels_for(queue.context, gen)
-        with _OutputBuffer(queue, out) as buf:
+        with OutputBuffer(queue, out) as buf:
             reals, uints = self._param_buffers(queue.context, gen)
             launch(
                 queue,
@@ -225,10 +226,10 @@ class Field:
             flat = np.zeros(padded, gen.coord_dtype)
             flat[:n] = values.reshape(-1)
             coords.append(flat)
-        out = _aligned_empty((padded, gen.channels), np.float32)
+        out = aligned_empty((padded, gen.channels), np.float32)
         kernels = codegen.kernels_for(queue.context, gen)
         mf = cl.mem_flags
-        with _OutputBuffer(queue, out) as buf:
+        with OutputBuffer(queue, out) as buf:
             xb, yb = (
                 cl.Buffer(queue.context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=c) for c in coords
             )
@@ -306,55 +307,6 @@ def show_source(field, *, precision="float32", ctx=None):
     if not isinstance(field, Field):
         raise TypeError(f"field must be a texlib Field, got {type(field).__name__}")
     return field._compile(ctx, precision, np.float32)[1].source
-
-
-def _aligned_empty(shape, dtype, align=128):
-    """An uninitialised C-contiguous array whose data starts on an ``align``-byte boundary
-    (PoCL then uses it in place for a host-pointer buffer)."""
-    dtype = np.dtype(dtype)
-    nbytes = int(np.prod(shape)) * dtype.itemsize
-    raw = np.empty(nbytes + align, np.uint8)
-    start = -raw.ctypes.data % align
-    return raw[start : start + nbytes].view(dtype).reshape(shape)
-
-
-class _OutputBuffer:
-    """A device buffer that ends up in the NumPy array ``out``.
-
-    On host-unified devices (CPUs) the kernel writes straight into ``out`` through a
-    host-pointer buffer, which a map/unmap makes coherent: no copy. Elsewhere the result is
-    copied back.
-    """
-
-    def __init__(self, queue, out):
-        self.queue, self.out = queue, out
-        mf = cl.mem_flags
-        self.zero_copy = context_facts(queue.context).host_unified_memory
-        if self.zero_copy:
-            self.buffer = cl.Buffer(queue.context, mf.WRITE_ONLY | mf.USE_HOST_PTR, hostbuf=out)
-        else:
-            self.buffer = cl.Buffer(queue.context, mf.WRITE_ONLY, out.nbytes)
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, exc_type, exc, tb):
-        if exc_type is None:
-            if self.zero_copy:
-                mapped, _ = cl.enqueue_map_buffer(
-                    self.queue,
-                    self.buffer,
-                    cl.map_flags.READ,
-                    0,
-                    self.out.shape,
-                    self.out.dtype,
-                    is_blocking=True,
-                )
-                mapped.base.release(self.queue)
-            else:
-                cl.enqueue_copy(self.queue, self.out, self.buffer)
-        self.buffer.release()
-        return False
 
 
 # ---- nodes ------------------------------------------------------------------------------------

@@ -1,0 +1,331 @@
+"""texlib benchmarks: speed against error, and against peer libraries in the same run.
+
+For each workload (2048x2048 float32 by default) and each precision mode it reports:
+Msamples/s end to end into a new NumPy array (median of ``--repeats`` renders after a
+warm-up that builds the kernel), the max and RMS error against the float64 NumPy reference
+(``tests/reference``) on a 512x512 tile of the same pixel grid (a region render equals the
+same pixels of the whole, bit for bit), and the same work done by the peers in
+``benchmarks/peers.py`` with 1 and 2 threads, as ratios. A write-only kernel gives the roof,
+and fresh processes measure the cold and warm (PoCL cache) build latency.
+
+Run ``python benchmarks/run.py`` (peers: ``bash benchmarks/setup_peers.sh`` first). It writes
+``benchmarks/results/results.md`` and ``benchmarks/results/speed_vs_error.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path[:0] = [str(HERE), str(HERE.parent / "tests")]
+
+import peers  # noqa: E402
+from reference import noise as ref  # noqa: E402
+from timing import median_time, msamples_per_s  # noqa: E402
+
+import texlib as tl  # noqa: E402
+
+MODES = ("float32", "fast", "float64")
+SCALE = 10.0
+SEED = 1
+
+
+@dataclass
+class Workload:
+    """A texlib field, its float64 reference on a tile, and the peers' name for it."""
+
+    name: str
+    field: tl.Field
+    reference: object  # callable(shape, region) -> float64 array
+    peer: str | None
+
+
+def _positions(shape, region):
+    x, y = ref.pixel_centres(shape, region)
+    return SCALE * x, SCALE * y
+
+
+def workloads():
+    """The benchmark workloads (the issue's list plus value-noise interpolations)."""
+    x, y = tl.coords()
+    z = peers.PLANE_Z / SCALE
+    oct_kw = {"octaves": peers.OCTAVES, "lacunarity": peers.LACUNARITY, "gain": peers.GAIN}
+
+    def fractal_ref(base, three_d):
+        def run(shape, region):
+            px, py = _positions(shape, region)
+            pos = (px, py, np.full_like(px, SCALE * z)) if three_d else (px, py)
+            return ref.fractal(base, pos, SEED, kind="fbm", **oct_kw)
+
+        return run
+
+    def plain_ref(base, three_d=False):
+        def run(shape, region):
+            px, py = _positions(shape, region)
+            if three_d:
+                return base(px, py, np.full_like(px, SCALE * z), SEED)
+            return base(px, py, SEED)
+
+        return run
+
+    def white_ref(shape, region):
+        x_, y_ = ref.pixel_centres(shape, region)
+        return ref.white2(2048 * x_, 2048 * y_, SEED)
+
+    def marble_ref(shape, region):
+        x_, y_ = ref.pixel_centres(shape, region)
+        n = ref.perlin2(5 * x_, 5 * y_, SEED)
+        return (1 + np.sin(50 * ((x_ + n) / 2))) / 2
+
+    return [
+        Workload(
+            "perlin 2D", tl.perlin(scale=SCALE, seed=SEED), plain_ref(ref.perlin2), "perlin2d"
+        ),
+        Workload(
+            "perlin 3D",
+            tl.perlin(scale=SCALE, seed=SEED, at=(x, y, z)),
+            plain_ref(ref.perlin3, True),
+            "perlin3d",
+        ),
+        Workload(
+            "fbm-8 2D",
+            tl.fbm(tl.perlin(scale=SCALE, seed=SEED), **oct_kw),
+            fractal_ref(ref.perlin2, False),
+            "fbm2d",
+        ),
+        Workload(
+            "fbm-8 3D",
+            tl.fbm(tl.perlin(scale=SCALE, seed=SEED, at=(x, y, z)), **oct_kw),
+            fractal_ref(ref.perlin3, True),
+            "fbm3d",
+        ),
+        Workload(
+            "value bilinear",
+            tl.value_noise(scale=SCALE, seed=SEED),
+            plain_ref(lambda a, b, s: ref.value2(a, b, s, "bilinear")),
+            "value2d",
+        ),
+        Workload(
+            "value bicubic",
+            tl.value_noise(scale=SCALE, seed=SEED, interp="bicubic"),
+            plain_ref(lambda a, b, s: ref.value2(a, b, s, "bicubic")),
+            None,
+        ),
+        Workload("white", tl.white_noise(scale=2048, seed=SEED), white_ref, "white2d"),
+        Workload("marble", tl.marble(seed=SEED), marble_ref, None),
+    ]
+
+
+def _time_render(field, shape, mode, repeats):
+    return median_time(lambda: field.render(shape, precision=mode), repeats=repeats, warmup=1)
+
+
+def _errors(workload, size, mode, tile):
+    """Max and RMS error on the top-left tile x tile block of the size x size grid."""
+    frac = tile / size
+    region = (0.0, 0.0, frac, frac)
+    got = workload.field.render(
+        (tile, tile),
+        region=region,
+        precision=mode,
+        dtype=np.float64 if mode == "float64" else np.float32,
+    )
+    want = workload.reference((tile, tile), region)
+    err = np.abs(got.astype(np.float64) - want)
+    return float(err.max()), float(np.sqrt((err**2).mean()))
+
+
+def build_latency():
+    """Cold (empty PoCL cache) and warm (second process) time to the first 64x64 render."""
+    code = (
+        "import time, texlib as tl\n"
+        "t = time.perf_counter()\n"
+        "tl.fbm(tl.perlin(scale=7, seed=3, tileable=True), octaves=5).render((64, 64))\n"
+        "print(time.perf_counter() - t)\n"
+    )
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "POCL_CACHE_DIR": cache}
+        runs = [
+            float(
+                subprocess.run(
+                    [sys.executable, "-c", code],
+                    env=env,
+                    check=True,
+                    capture_output=True,
+                    text=True,
+                ).stdout
+            )
+            for _ in range(2)
+        ]
+    return runs[0], runs[1]
+
+
+def run(args):
+    shape = (args.size, args.size)
+    n = args.size * args.size
+    x, _ = tl.coords()
+    roof = _time_render(x * 0 + 1, shape, "float32", args.repeats)
+    rows = []
+    for w in workloads():
+        if args.only and w.name not in args.only:
+            continue
+        entry = {"workload": w.name, "modes": {}, "peers": {}}
+        for mode in MODES:
+            seconds = _time_render(w.field, shape, mode, args.repeats)
+            max_err, rms_err = _errors(w, args.size, mode, min(args.tile, args.size))
+            entry["modes"][mode] = {
+                "msps": msamples_per_s(n, seconds),
+                "max_err": max_err,
+                "rms_err": rms_err,
+            }
+            print(
+                f"{w.name:16s} {mode:8s} {msamples_per_s(n, seconds):9.1f} Ms/s  "
+                f"max err {max_err:.2e}  rms {rms_err:.2e}",
+                flush=True,
+            )
+        if w.peer and not args.no_peers:
+            for peer_name, fn in peers.available_peers().get(w.peer, {}).items():
+                for threads in (1, 2):
+                    if fn.max_threads is not None and threads > fn.max_threads:
+                        continue
+                    seconds = median_time(
+                        lambda fn=fn, t=threads: fn(shape, scale=SCALE, seed=SEED, threads=t),
+                        repeats=args.repeats,
+                        warmup=1,
+                    )
+                    entry["peers"][f"{peer_name} ({threads}t)"] = msamples_per_s(n, seconds)
+                    print(
+                        f"{'':16s} {peer_name} {threads}t {msamples_per_s(n, seconds):9.1f} Ms/s",
+                        flush=True,
+                    )
+        rows.append(entry)
+    latency = None if args.no_build_latency else build_latency()
+    return {
+        "size": args.size,
+        "roof": msamples_per_s(n, roof),
+        "rows": rows,
+        "latency": latency,
+        "machine": _machine(),
+    }
+
+
+def _machine():
+    from texlib._device import context_facts, default_context
+
+    facts = context_facts(default_context())
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as info:
+            cpu = next(
+                line.split(":", 1)[1].strip() for line in info if line.startswith("model name")
+            )
+    except (OSError, StopIteration):
+        pass
+    return f"{cpu}, {os.cpu_count()} cores; {facts.platform} / {facts.name} ({facts.version})"
+
+
+def markdown(result):
+    """The results as Markdown tables."""
+    size = result["size"]
+    lines = [
+        f"Measured on {result['machine']}; {size}x{size} float32 renders end to end into a new "
+        "NumPy array (median), error vs the float64 reference on a 512x512 tile of the grid.",
+        "",
+        "| workload | mode | Msamples/s | max error | RMS error |",
+        "|---|---|---:|---:|---:|",
+    ]
+    for row in result["rows"]:
+        for mode, m in row["modes"].items():
+            lines.append(
+                f"| {row['workload']} | {mode} | {m['msps']:.0f} | "
+                f"{m['max_err']:.1e} | {m['rms_err']:.1e} |"
+            )
+    lines += ["", f"Write-only roof (a constant field): {result['roof']:.0f} Msamples/s.", ""]
+    peer_rows = [r for r in result["rows"] if r["peers"]]
+    if peer_rows:
+        lines += [
+            "| workload | texlib float32 | peer | peer Msamples/s | texlib / peer |",
+            "|---|---:|---|---:|---:|",
+        ]
+        for row in peer_rows:
+            ours = row["modes"]["float32"]["msps"]
+            for name, theirs in row["peers"].items():
+                lines.append(
+                    f"| {row['workload']} | {ours:.0f} | {name} | {theirs:.0f} | "
+                    f"{ours / theirs:.2f} |"
+                )
+        lines.append("")
+    if result["latency"]:
+        cold, warm = result["latency"]
+        lines.append(
+            f"Build latency to a first 64x64 fbm render in a fresh process: cold "
+            f"(empty PoCL cache) {cold * 1e3:.0f} ms, warm {warm * 1e3:.0f} ms."
+        )
+    return "\n".join(lines) + "\n"
+
+
+def plot(result, path):
+    """Speed against max error, one panel per workload."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = result["rows"]
+    cols = 4
+    fig, axes = plt.subplots(
+        -(-len(rows) // cols), cols, figsize=(14, 3.2 * -(-len(rows) // cols)), squeeze=False
+    )
+    for ax, row in zip(axes.flat, rows, strict=False):
+        for mode, m in row["modes"].items():
+            ax.scatter(max(m["max_err"], 1e-17), m["msps"], label=mode)
+        for name, theirs in row["peers"].items():
+            ax.axhline(theirs, ls=":", lw=1, color="grey")
+            ax.annotate(name, (1e-16, theirs), fontsize=6, color="grey")
+        ax.set_xscale("log")
+        ax.set_xlim(1e-17, 1e-1)
+        ax.set_title(row["workload"], fontsize=9)
+        ax.set_xlabel("max |error| vs float64 reference", fontsize=7)
+        ax.set_ylabel("Msamples/s", fontsize=7)
+        ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(rows) :]:
+        ax.axis("off")
+    axes.flat[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", type=int, default=2048)
+    parser.add_argument("--tile", type=int, default=512)
+    parser.add_argument("--repeats", type=int, default=7)
+    parser.add_argument("--only", nargs="*", help="workload names to run")
+    parser.add_argument("--no-peers", action="store_true")
+    parser.add_argument("--no-plot", action="store_true")
+    parser.add_argument("--no-build-latency", action="store_true")
+    parser.add_argument("--out", default=str(HERE / "results"))
+    args = parser.parse_args(argv)
+    result = run(args)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "results.json").write_text(json.dumps(result, indent=1))
+    (out / "results.md").write_text(markdown(result))
+    if not args.no_plot:
+        plot(result, out / "speed_vs_error.png")
+    print(markdown(result))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
