@@ -201,7 +201,7 @@ def generate(root, facts, precision, out_dtype):
         "typedef TL_OUT_T tl_out_t;",
         *(f'#include "{name}"' for name in includes),
         "",
-        "inline void tl_field(coordv x, coordv y,",
+        "inline __attribute__((always_inline)) void tl_field(coordv x, coordv y,",
         "                     __global const coord_t *P,",
         "                     __global const uint *U, realv *out)",
         "{",

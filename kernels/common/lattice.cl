@@ -73,3 +73,33 @@ inline void tl_lattice4(coordv p, coord_t period, uintv *cm, uintv *c0, uintv *c
     if (period > (coord_t)0)
         *cm = TL_SELECT(*cm, (uintv)((uint)period - 1u), *c0 == 0u);
 }
+
+// ---- cells as hash terms ---------------------------------------------------------------------
+// The hashes take cell * prime (mod 2^32). Untiled, (cell + k) * prime = cell * prime + k prime,
+// so neighbours cost an add instead of a multiply (vector integer multiplies are the slowest
+// instructions in these kernels); tiled cells wrap, so they are multiplied.
+
+inline void tl_lattice2h(coordv p, coord_t period, uint prime, uintv *h0, uintv *h1, realv *f)
+{
+    uintv c0, c1;
+    tl_lattice2(p, period, &c0, &c1, f);
+    *h0 = c0 * prime;
+    *h1 = period > (coord_t)0 ? c1 * prime : *h0 + prime;
+}
+
+inline void tl_lattice4h(coordv p, coord_t period, uint prime, uintv *hm, uintv *h0, uintv *h1,
+                         uintv *h2, realv *f)
+{
+    uintv cm, c0, c1, c2;
+    tl_lattice4(p, period, &cm, &c0, &c1, &c2, f);
+    *h0 = c0 * prime;
+    if (period > (coord_t)0) {
+        *hm = cm * prime;
+        *h1 = c1 * prime;
+        *h2 = c2 * prime;
+    } else {
+        *hm = *h0 - prime;
+        *h1 = *h0 + prime;
+        *h2 = *h1 + prime;
+    }
+}

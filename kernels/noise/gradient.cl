@@ -52,13 +52,13 @@ inline realv _tl_grad3(uintv h, realv x, realv y, realv z)
 
 realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period)
 {
-    uintv x0, x1, y0, y1;
+    uintv hx0, hx1, hy0, hy1;
     realv fx, fy;
-    tl_lattice2(px, period, &x0, &x1, &fx);
-    tl_lattice2(py, period, &y0, &y1, &fy);
+    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
+    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
     uint s = tl_hash_mix1(seed);
-    uintv hx0 = x0 * TL_PX, hx1 = x1 * TL_PX;
-    uintv hy0 = (y0 * TL_PY) ^ s, hy1 = (y1 * TL_PY) ^ s;
+    hy0 ^= s;
+    hy1 ^= s;
     realv gx = fx - (real_t)1, gy = fy - (real_t)1;
     realv d00 = _tl_grad2(tl_hash_mixv(hx0 ^ hy0), fx, fy);
     realv d10 = _tl_grad2(tl_hash_mixv(hx1 ^ hy0), gx, fy);
@@ -70,15 +70,14 @@ realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period)
 
 realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
-    uintv x0, x1, y0, y1, z0, z1;
+    uintv hx0, hx1, hy0, hy1, hz0, hz1;
     realv fx, fy, fz;
-    tl_lattice2(px, period, &x0, &x1, &fx);
-    tl_lattice2(py, period, &y0, &y1, &fy);
-    tl_lattice2(pz, period, &z0, &z1, &fz);
+    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
+    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
+    tl_lattice2h(pz, period, TL_PZ, &hz0, &hz1, &fz);
     uint s = tl_hash_mix1(seed);
-    uintv hx0 = x0 * TL_PX, hx1 = x1 * TL_PX;
-    uintv hy0 = y0 * TL_PY, hy1 = y1 * TL_PY;
-    uintv hz0 = (z0 * TL_PZ) ^ s, hz1 = (z1 * TL_PZ) ^ s;
+    hz0 ^= s;
+    hz1 ^= s;
     realv gx = fx - (real_t)1, gy = fy - (real_t)1, gz = fz - (real_t)1;
     realv u = tl_fade5(fx), v = tl_fade5(fy);
     realv lo = tl_lerp(tl_lerp(_tl_grad3(tl_hash_mixv(hx0 ^ hy0 ^ hz0), fx, fy, fz),

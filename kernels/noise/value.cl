@@ -36,13 +36,13 @@ inline realv _tl_cubic_row(uintv hm, uintv h0, uintv h1, uintv h2, uintv row, re
 
 realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period)
 {
-    uintv x0, x1, y0, y1;
+    uintv hx0, hx1, hy0, hy1;
     realv fx, fy;
-    tl_lattice2(px, period, &x0, &x1, &fx);
-    tl_lattice2(py, period, &y0, &y1, &fy);
+    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
+    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
     uint s = tl_hash_mix1(seed);
-    uintv hx0 = x0 * TL_PX, hx1 = x1 * TL_PX;
-    uintv hy0 = (y0 * TL_PY) ^ s, hy1 = (y1 * TL_PY) ^ s;
+    hy0 ^= s;
+    hy1 ^= s;
     realv a = tl_lerp(tl_hash_signed(tl_hash_mixv(hx0 ^ hy0)),
                       tl_hash_signed(tl_hash_mixv(hx1 ^ hy0)), fx);
     realv b = tl_lerp(tl_hash_signed(tl_hash_mixv(hx0 ^ hy1)),
@@ -52,32 +52,30 @@ realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period)
 
 realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period)
 {
-    uintv xm, x0, x1, x2, ym, y0, y1, y2;
+    uintv hm, h0, h1, h2, ym, y0, y1, y2;
     realv fx, fy, ax, a0, a1, a2, bm, b0, b1, b2;
-    tl_lattice4(px, period, &xm, &x0, &x1, &x2, &fx);
-    tl_lattice4(py, period, &ym, &y0, &y1, &y2, &fy);
+    tl_lattice4h(px, period, TL_PX, &hm, &h0, &h1, &h2, &fx);
+    tl_lattice4h(py, period, TL_PY, &ym, &y0, &y1, &y2, &fy);
     tl_catmull_rom(fx, &ax, &a0, &a1, &a2);
     tl_catmull_rom(fy, &bm, &b0, &b1, &b2);
     uint s = tl_hash_mix1(seed);
-    uintv hm = xm * TL_PX, h0 = x0 * TL_PX, h1 = x1 * TL_PX, h2 = x2 * TL_PX;
-    realv sum = bm * _tl_cubic_row(hm, h0, h1, h2, (ym * TL_PY) ^ s, ax, a0, a1, a2) +
-                b0 * _tl_cubic_row(hm, h0, h1, h2, (y0 * TL_PY) ^ s, ax, a0, a1, a2) +
-                b1 * _tl_cubic_row(hm, h0, h1, h2, (y1 * TL_PY) ^ s, ax, a0, a1, a2) +
-                b2 * _tl_cubic_row(hm, h0, h1, h2, (y2 * TL_PY) ^ s, ax, a0, a1, a2);
+    realv sum = bm * _tl_cubic_row(hm, h0, h1, h2, ym ^ s, ax, a0, a1, a2) +
+                b0 * _tl_cubic_row(hm, h0, h1, h2, y0 ^ s, ax, a0, a1, a2) +
+                b1 * _tl_cubic_row(hm, h0, h1, h2, y1 ^ s, ax, a0, a1, a2) +
+                b2 * _tl_cubic_row(hm, h0, h1, h2, y2 ^ s, ax, a0, a1, a2);
     return sum * (real_t)0.64;  // 1 / 1.25^2
 }
 
 realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
-    uintv x0, x1, y0, y1, z0, z1;
+    uintv hx0, hx1, hy0, hy1, hz0, hz1;
     realv fx, fy, fz;
-    tl_lattice2(px, period, &x0, &x1, &fx);
-    tl_lattice2(py, period, &y0, &y1, &fy);
-    tl_lattice2(pz, period, &z0, &z1, &fz);
+    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
+    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
+    tl_lattice2h(pz, period, TL_PZ, &hz0, &hz1, &fz);
     uint s = tl_hash_mix1(seed);
-    uintv hx0 = x0 * TL_PX, hx1 = x1 * TL_PX;
-    uintv hy0 = y0 * TL_PY, hy1 = y1 * TL_PY;
-    uintv hz0 = (z0 * TL_PZ) ^ s, hz1 = (z1 * TL_PZ) ^ s;
+    hz0 ^= s;
+    hz1 ^= s;
 #define _TL_V3(hx, hy, hz) tl_hash_signed(tl_hash_mixv((hx) ^ (hy) ^ (hz)))
     realv lo = tl_lerp(tl_lerp(_TL_V3(hx0, hy0, hz0), _TL_V3(hx1, hy0, hz0), fx),
                        tl_lerp(_TL_V3(hx0, hy1, hz0), _TL_V3(hx1, hy1, hz0), fx), fy);
@@ -89,20 +87,18 @@ realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coord_t perio
 
 realv tl_value3_cubic(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
-    uintv xm, x0, x1, x2, ym, y0, y1, y2, zc[4];
+    uintv hm, h0, h1, h2, hy[4], hzs[4];
     realv fx, fy, fz, ax, a0, a1, a2, by[4], cz[4];
-    tl_lattice4(px, period, &xm, &x0, &x1, &x2, &fx);
-    tl_lattice4(py, period, &ym, &y0, &y1, &y2, &fy);
-    tl_lattice4(pz, period, &zc[0], &zc[1], &zc[2], &zc[3], &fz);
+    tl_lattice4h(px, period, TL_PX, &hm, &h0, &h1, &h2, &fx);
+    tl_lattice4h(py, period, TL_PY, &hy[0], &hy[1], &hy[2], &hy[3], &fy);
+    tl_lattice4h(pz, period, TL_PZ, &hzs[0], &hzs[1], &hzs[2], &hzs[3], &fz);
     tl_catmull_rom(fx, &ax, &a0, &a1, &a2);
     tl_catmull_rom(fy, &by[0], &by[1], &by[2], &by[3]);
     tl_catmull_rom(fz, &cz[0], &cz[1], &cz[2], &cz[3]);
     uint s = tl_hash_mix1(seed);
-    uintv hm = xm * TL_PX, h0 = x0 * TL_PX, h1 = x1 * TL_PX, h2 = x2 * TL_PX;
-    uintv hy[4] = {ym * TL_PY, y0 * TL_PY, y1 * TL_PY, y2 * TL_PY};
     realv sum = (realv)((real_t)0);
     for (int k = 0; k < 4; ++k) {
-        uintv hz = (zc[k] * TL_PZ) ^ s;
+        uintv hz = hzs[k] ^ s;
         realv plane = (realv)((real_t)0);
         for (int j = 0; j < 4; ++j)
             plane += by[j] * _tl_cubic_row(hm, h0, h1, h2, hy[j] ^ hz, ax, a0, a1, a2);

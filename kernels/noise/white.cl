@@ -7,20 +7,19 @@
 
 realv tl_white2(coordv px, coordv py, uint seed, coord_t period)
 {
-    uintv x0, x1, y0, y1;
+    uintv hx0, hx1, hy0, hy1;
     realv fx, fy;
-    tl_lattice2(px, period, &x0, &x1, &fx);
-    tl_lattice2(py, period, &y0, &y1, &fy);
-    return tl_hash_unit(tl_hash_mixv((x0 * TL_PX) ^ (y0 * TL_PY) ^ tl_hash_mix1(seed)));
+    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
+    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
+    return tl_hash_unit(tl_hash_mixv(hx0 ^ hy0 ^ tl_hash_mix1(seed)));
 }
 
 realv tl_white3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
-    uintv x0, x1, y0, y1, z0, z1;
+    uintv hx0, hx1, hy0, hy1, hz0, hz1;
     realv fx, fy, fz;
-    tl_lattice2(px, period, &x0, &x1, &fx);
-    tl_lattice2(py, period, &y0, &y1, &fy);
-    tl_lattice2(pz, period, &z0, &z1, &fz);
-    return tl_hash_unit(
-        tl_hash_mixv((x0 * TL_PX) ^ (y0 * TL_PY) ^ (z0 * TL_PZ) ^ tl_hash_mix1(seed)));
+    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
+    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
+    tl_lattice2h(pz, period, TL_PZ, &hz0, &hz1, &fz);
+    return tl_hash_unit(tl_hash_mixv(hx0 ^ hy0 ^ hz0 ^ tl_hash_mix1(seed)));
 }
