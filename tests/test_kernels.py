@@ -132,3 +132,16 @@ def test_float_coordinate_fallback_without_fp64(monkeypatch):
     assert "#define TL_COORD_DOUBLE 0" in tl.show_source(tl.perlin())
     with pytest.raises(ValueError, match="fp64"):
         tl.perlin().render((4, 4), precision="float64")
+
+
+def test_pyopencl_ctx_is_honoured_first():
+    code = "import texlib._device as d; print(d.default_context().devices[0].name)"
+    name = _device.default_context().devices[0].name
+    out = _run(code, PYOPENCL_CTX="0:0", TEXLIB_DEVICE="no-such-device")
+    assert out.stdout.strip() == name, out.stderr
+    bad = _run(
+        "import texlib as tl\ntry:\n    tl.perlin().render((2, 2))\n"
+        "except tl.DeviceError as e:\n    print('DeviceError:', e)\n",
+        PYOPENCL_CTX="7:7",
+    )
+    assert "DeviceError" in bad.stdout and "PYOPENCL_CTX" in bad.stdout

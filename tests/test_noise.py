@@ -9,15 +9,16 @@ from reference import noise as ref
 
 import texlib as tl
 
-# float32 kernels vs the float64 reference. The measured maxima over the cases below are in
-# the generators' docstrings; these bounds leave about 2x headroom.
+# float32 kernels vs the float64 reference. The measured maxima (tests/reference/
+# measure_errors.py: 5 seeds x 5 scales x 4 regions, origin and near 1e9) are in the
+# generators' docstrings; these bounds leave 2-3x headroom.
 ATOL = {
-    "perlin": 4e-6,  # the quintic fade cancels near t = 1 in float32
-    "perlin3": 4e-6,
-    "value_bilinear": 5e-7,
-    "value_bicubic": 1e-6,
+    "perlin": 1e-6,  # measured 3.0e-7
+    "perlin3": 1e-6,  # measured 2.1e-7
+    "value_bilinear": 5e-7,  # measured 2.1e-7
+    "value_bicubic": 6e-7,  # measured 2.4e-7 (2D), 2.1e-7 (3D)
     "white": 0.0,  # multiples of 2^-24: exact
-    "fractal": 4e-6,
+    "fractal": 1e-6,  # measured 1.9e-7 (2D fbm-8)
 }
 SHAPES = [(1, 1), (13, 11), (64, 77)]
 SEEDS = [0, 1, 2376609660, 2**32 - 1]

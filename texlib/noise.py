@@ -119,9 +119,11 @@ def perlin(*, scale=1.0, seed=0, tileable=False, at=None):
     Notes
     -----
     Kernel ``kernels/noise/gradient.cl``; digest section 3 ("10x10 Gradient (Perlin)",
-    ``noise(5x, 5y)``); definition ``docs/noise_spec.md`` section 4. Measured against the
-    float64 reference (``tests/test_noise.py``): max error 3e-7 (2D) and 4e-7 (3D) with
-    ``precision="float32"``, the same at lattice positions near 1e9.
+    ``noise(5x, 5y)``); definition ``docs/noise_spec.md`` section 4. Measured max error
+    against the float64 reference with ``precision="float32"`` (``tests/reference/
+    measure_errors.py``: 5 seeds, 5 scales, near the origin and at lattice positions near
+    1e9): 3.0e-7 (2D), 2.1e-7 (3D). The fade's upper half is evaluated from its mirror
+    image, which avoids the polynomial's cancellation near t = 1 (1.6e-6 otherwise).
 
     Examples
     --------
@@ -157,8 +159,9 @@ def value_noise(*, scale=1.0, seed=0, interp="bilinear", tileable=False, at=None
     Notes
     -----
     Kernel ``kernels/noise/value.cl``; digest section 3 ("10x10 Bilinear", "10x10 Bicubic");
-    ``docs/noise_spec.md`` section 5. Max error against the float64 reference: 2e-7
-    (bilinear), 5e-7 (bicubic).
+    ``docs/noise_spec.md`` section 5. Measured max error against the float64 reference
+    (float32 mode, near the origin and near 1e9): 2.1e-7 (bilinear), 2.4e-7 (bicubic),
+    1.8e-7 (trilinear), 2.1e-7 (tricubic).
 
     Examples
     --------
@@ -176,7 +179,8 @@ def white_noise(*, scale=1.0, seed=0, tileable=False, at=None):
     """White ("pure") noise: one uniform value in [0, 1) per lattice cell.
 
     ``scale`` equal to the render's side gives one independent value per pixel. The values
-    are multiples of 2**-24, so float32 results equal the reference exactly.
+    are multiples of 2**-24, so float32 results equal the float64 reference exactly (max
+    error 0, also near 1e9).
 
     Parameters
     ----------
@@ -314,8 +318,8 @@ def fbm(noise, *, octaves=8, lacunarity=2.0, gain=0.5):
     Notes
     -----
     Octave rules in ``kernels/noise/fractal.cl`` and ``docs/noise_spec.md`` section 7;
-    digest section 3 ("Multi-octave Perlin"). Max error against the float64 reference with
-    8 octaves: 5e-7.
+    digest section 3 ("Multi-octave Perlin"). Measured max error against the float64
+    reference, 8 octaves of 2D Perlin: 1.9e-7 (near the origin and near 1e9).
 
     Examples
     --------

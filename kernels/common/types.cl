@@ -15,6 +15,10 @@
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 #endif
 
+// Public device functions are forced inline: PoCL's inliner gives up on the larger noise
+// functions, and a call that passes 16-wide vectors through memory costs up to 1.6x.
+#define TL_INLINE inline __attribute__((always_inline))
+
 #define TL_CAT_(a, b) a##b
 #define TL_CAT(a, b) TL_CAT_(a, b)
 

@@ -20,8 +20,8 @@
 
 // ---- public ---------------------------------------------------------------------------------
 
-realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period);
-realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period);
+TL_INLINE realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period);
+TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period);
 
 // ---- private --------------------------------------------------------------------------------
 
@@ -50,7 +50,7 @@ inline realv _tl_grad3(uintv h, realv x, realv y, realv z)
 
 // ---- implementation -------------------------------------------------------------------------
 
-realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period)
+TL_INLINE realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1;
     realv fx, fy;
@@ -68,7 +68,7 @@ realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period)
     return tl_lerp(tl_lerp(d00, d10, u), tl_lerp(d01, d11, u), tl_fade5(fy));
 }
 
-realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
+TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1, hz0, hz1;
     realv fx, fy, fz;

@@ -15,10 +15,10 @@
 
 // ---- public ---------------------------------------------------------------------------------
 
-realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period);
-realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period);
-realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coord_t period);
-realv tl_value3_cubic(coordv px, coordv py, coordv pz, uint seed, coord_t period);
+TL_INLINE realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period);
+TL_INLINE realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period);
+TL_INLINE realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coord_t period);
+TL_INLINE realv tl_value3_cubic(coordv px, coordv py, coordv pz, uint seed, coord_t period);
 
 // ---- private --------------------------------------------------------------------------------
 
@@ -34,7 +34,7 @@ inline realv _tl_cubic_row(uintv hm, uintv h0, uintv h1, uintv h2, uintv row, re
 
 // ---- implementation -------------------------------------------------------------------------
 
-realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period)
+TL_INLINE realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1;
     realv fx, fy;
@@ -50,7 +50,7 @@ realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period)
     return tl_lerp(a, b, fy);
 }
 
-realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period)
+TL_INLINE realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period)
 {
     uintv hm, h0, h1, h2, ym, y0, y1, y2;
     realv fx, fy, ax, a0, a1, a2, bm, b0, b1, b2;
@@ -66,7 +66,7 @@ realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period)
     return sum * (real_t)0.64;  // 1 / 1.25^2
 }
 
-realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coord_t period)
+TL_INLINE realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1, hz0, hz1;
     realv fx, fy, fz;
@@ -85,7 +85,7 @@ realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coord_t perio
     return tl_lerp(lo, hi, fz);
 }
 
-realv tl_value3_cubic(coordv px, coordv py, coordv pz, uint seed, coord_t period)
+TL_INLINE realv tl_value3_cubic(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
     uintv hm, h0, h1, h2, hy[4], hzs[4];
     realv fx, fy, fz, ax, a0, a1, a2, by[4], cz[4];

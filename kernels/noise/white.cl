@@ -5,7 +5,7 @@
 #include "common/hash.cl"
 #include "common/lattice.cl"
 
-realv tl_white2(coordv px, coordv py, uint seed, coord_t period)
+TL_INLINE realv tl_white2(coordv px, coordv py, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1;
     realv fx, fy;
@@ -14,7 +14,7 @@ realv tl_white2(coordv px, coordv py, uint seed, coord_t period)
     return tl_hash_unit(tl_hash_mixv(hx0 ^ hy0 ^ tl_hash_mix1(seed)));
 }
 
-realv tl_white3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
+TL_INLINE realv tl_white3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1, hz0, hz1;
     realv fx, fy, fz;
