@@ -37,6 +37,7 @@ from .field import (
 )
 from .noise import fbm, perlin, ridged, turbulence, value_noise, white_noise
 from .patterns import bands, marble
+from .voronoi import voronoi
 
 __version__ = "0.1.0"
 
@@ -70,5 +71,6 @@ __all__ = [
     "tan",
     "turbulence",
     "value_noise",
+    "voronoi",
     "white_noise",
 ]

@@ -9,8 +9,6 @@ float64 NumPy implementation of that page and the tests hold the kernels to it.
 
 from __future__ import annotations
 
-import numbers
-
 from . import codegen
 from ._validate import check_choice, check_int, check_real
 from .field import Field, as_field, coords
@@ -51,36 +49,45 @@ def _check_at(at):
 
 
 class Generator(Field):
-    """A lattice noise node: ``kind`` is perlin, value or white."""
+    """A lattice noise node: ``kind`` is perlin, value, white or voronoi.
 
-    n_reals = 1  # scale
+    Its numbers are ``scale`` then ``extra`` (generator-specific reals, e.g. Voronoi's
+    jitter), and ``seed``. :meth:`call` writes the device-function call at given lattice
+    positions, which :class:`Fractal` reuses inside its octave loop.
+    """
+
     n_uints = 1  # seed
 
-    def __init__(self, kind, function, source, at, scale, seed, tileable):
+    def __init__(self, kind, function, source, at, scale, seed, tileable, extra=()):
         self.kind = kind
         self.inputs = at
         self.dims = len(at)
-        self.function = (
-            f"{function}{self.dims}" if kind != "value" else function.format(d=self.dims)
-        )
+        self.function = function.format(d=self.dims)
         self.includes = (source,)
         self.scale, self.seed, self.tileable = scale, seed, tileable
+        self.extra = tuple(extra)
+        self.n_reals = 1 + len(self.extra)
 
     def key(self):
         return ("generator", self.function, self.tileable)
 
     def params(self):
-        return (self.scale,), (self.seed,)
+        return (self.scale, *self.extra), (self.seed,)
 
     def lattice_positions(self, em, args, scale):
         """Emit ``scale * at`` per axis in coordinate precision; return the variable names."""
         return [em.declare("coord", f"{em.as_coord(a.kind, a.exprs[0])} * {scale}") for a in args]
 
+    def call(self, positions, seed, period, extra):
+        """The C expression evaluating this noise at lattice ``positions`` (a realv)."""
+        return f"{self.function}({', '.join(positions)}, {seed}, {period})"
+
     def emit(self, em, args, reals, uints):
         pos = self.lattice_positions(em, args, reals[0])
         period = reals[0] if self.tileable else "(coord_t)0"
-        call = f"{self.function}({', '.join(pos)}, {uints[0]}, {period})"
-        return codegen.Val("real", (em.declare("real", call),))
+        return codegen.Val(
+            "real", (em.declare("real", self.call(pos, uints[0], period, reals[1:])),)
+        )
 
     def describe(self):
         extra = ", tileable=True" if self.tileable else ""
@@ -133,7 +140,7 @@ def perlin(*, scale=1.0, seed=0, tileable=False, at=None):
     """
     scale, seed = _check_common(scale, seed, tileable)
     return Generator(
-        "perlin", "tl_perlin", "noise/gradient.cl", _check_at(at), scale, seed, tileable
+        "perlin", "tl_perlin{d}", "noise/gradient.cl", _check_at(at), scale, seed, tileable
     )
 
 
@@ -205,13 +212,12 @@ def white_noise(*, scale=1.0, seed=0, tileable=False, at=None):
     True
     """
     scale, seed = _check_common(scale, seed, tileable)
-    return Generator("white", "tl_white", "noise/white.cl", _check_at(at), scale, seed, tileable)
+    return Generator("white", "tl_white{d}", "noise/white.cl", _check_at(at), scale, seed, tileable)
 
 
 class Fractal(Field):
     """A sum of octaves of a base generator, looped inside the kernel."""
 
-    n_reals = 3  # scale, lacunarity, gain
     n_uints = 2  # seed, octaves
 
     def __init__(self, kind, base, octaves, lacunarity, gain):
@@ -219,19 +225,22 @@ class Fractal(Field):
         self.inputs = base.inputs
         self.includes = (*base.includes, "noise/fractal.cl")
         self.octaves, self.lacunarity, self.gain = octaves, lacunarity, gain
+        self.n_reals = 3 + len(base.extra)  # scale, lacunarity, gain, the base's extras
 
     def key(self):
-        return ("fractal", self.kind, self.base.function, self.base.tileable)
+        return ("fractal", self.kind, self.base.key())
 
     def params(self):
-        return (self.base.scale, self.lacunarity, self.gain), (self.base.seed, self.octaves)
+        reals = (self.base.scale, self.lacunarity, self.gain, *self.base.extra)
+        return reals, (self.base.seed, self.octaves)
 
     def emit(self, em, args, reals, uints):
-        scale, lacunarity, gain = reals
+        scale, lacunarity, gain = reals[:3]
         seed, octaves = uints
         pos = self.base.lattice_positions(em, args, scale)
         offsets = ("ox", "oy", "oz")[: len(pos)]
-        moved = ", ".join(f"{p} * freq + {o}" for p, o in zip(pos, offsets, strict=True))
+        moved = [f"{p} * freq + {o}" for p, o in zip(pos, offsets, strict=True)]
+        call = self.base.call(moved, "sk", "period", reals[3:])
         out = em.fresh()
         em.line(f"realv {out};")
         em.line("{")
@@ -245,7 +254,7 @@ class Fractal(Field):
         em.line(f"        const uint sk = tl_octave_seed({seed}, k);")
         em.line("        coord_t ox, oy, oz;")
         em.line("        tl_octave_offset(sk, k, &ox, &oy, &oz);")
-        em.line(f"        const realv n = {self.base.function}({moved}, sk, period);")
+        em.line(f"        const realv n = {call};")
         if self.kind == "fbm":
             em.line("        acc += amp * n;")
         elif self.kind == "turbulence":
@@ -274,15 +283,15 @@ class Fractal(Field):
 
 
 def _fractal(kind, noise, octaves, lacunarity, gain):
-    if not isinstance(noise, Generator):
+    if not isinstance(noise, Generator) or noise.channels != 1:
         raise TypeError(
-            f"noise must be a field made by a texlib generator (perlin, value_noise, "
-            f"white_noise), got {type(noise).__name__}"
+            f"noise must be a 1-channel field made by a texlib generator (perlin, "
+            f"value_noise, white_noise, voronoi), got {noise!r}"
         )
     octaves = check_int("octaves", octaves, low=1, high=32)
     lacunarity = check_real("lacunarity", lacunarity, low=0, low_open=True)
     gain = check_real("gain", gain, low=0, low_open=True)
-    if noise.tileable and not (lacunarity.is_integer() and isinstance(lacunarity, numbers.Real)):
+    if noise.tileable and not lacunarity.is_integer():
         raise ValueError(
             f"lacunarity must be an integer when the noise is tileable (each octave's period "
             f"is scale * lacunarity**k), got {lacunarity!r}"

@@ -37,6 +37,13 @@ inline void _tl_split(coordv p, uintv *cell, realv *f)
     *f = TL_SELECT(d, (realv)((real_t)0), TL_RMASK(huge));
 }
 
+// floor(p) in coordinate precision (exact while |p| < 2^63).
+inline coordv tl_floor_coord(coordv p)
+{
+    coordv t = TL_COORD(TL_CONVERT_SAT(long, p));
+    return TL_SELECT(t, t - (coord_t)1, t > p);
+}
+
 // Tiled: cell of p modulo period (an integer in [1, 2^31]) in [0, period).
 inline void _tl_split_tiled(coordv p, coord_t period, uintv *cell, realv *f)
 {

@@ -1,0 +1,296 @@
+// voronoi/cells.cl -- Voronoi (Worley) cell textures, exact at every jitter.
+//
+// Digest section 3: a Voronoi cell is V_i = {p : rho(p, P_i) = min_k rho(p, P_k)} for a metric
+// rho. Sites: one per lattice cell (i, j), at (i + ox, j + oy) with o = 0.5 + jitter (u - 0.5),
+// u, v = the low and high 16 bits of hash2(i, j, seed) / 65536 (docs/noise_spec.md section 8).
+// Distances are in lattice-cell units; metrics: euclidean, manhattan, chebyshev, minkowski(e).
+//
+// Exactness (why the search is provably complete). Let p lie in cell c with fraction f and
+// m = min(fx, 1 - fx, fy, 1 - fy). A site of a cell in ring r >= 1 (max(|a|, |b|) = r around
+// c) lies at least (r - 1) + m + (1 - jitter) / 2 from p along x or y, and every metric here
+// is at least the Chebyshev distance (Lp norms decrease with p, and p < 1 only adds), so all
+// its sites are at distance >= B(r) = (r - 1) + m + (1 - jitter) / 2. The search scans rings
+// 0 and 1 (the 3x3 block), then ring after ring while some point of the vector still has its
+// target distance >= B(r): F1 for f1/cell outputs, F2 for f2 outputs, F1 + 2 edge for the edge
+// pass (a bisector is at least (d_k - d1) / 2 from p), F1 + 12 s for smooth_f1. Anything not
+// scanned is provably farther. At full jitter ring 2 is needed for about 2e-4 of points (F2).
+//
+// Ties (jitter 0 puts many sites at equal distances): the nearest site is the one with the
+// smallest distance, then the smaller lattice row, then the smaller column. It depends only on
+// p, so it never differs between renders or tiles.
+//
+// Outputs: f1, f2, f2 - f1, edge (Euclidean distance to the cell's border: the smallest
+// (d_k^2 - d_1^2) / (2 |s_k - s_1|) over the other sites, exact for Euclidean cells), cell
+// value (a hash of the nearest cell in [0, 1)), cell id ((j mod 4096) 4096 + (i mod 4096), an
+// integer below 2^24), position (the nearest site, in lattice units; texlib/voronoi.py divides
+// by scale), smooth f1 (-s log sum_k exp(-d_k / s) over the sites with d_k < d_1 + 12 s).
+
+#include "common/hash.cl"
+#include "common/lattice.cl"
+
+#define TL_VORONOI_EUCLIDEAN 0
+#define TL_VORONOI_MANHATTAN 1
+#define TL_VORONOI_CHEBYSHEV 2
+#define TL_VORONOI_MINKOWSKI 3
+
+#define TL_VORONOI_F1 0
+#define TL_VORONOI_F2 1
+#define TL_VORONOI_F2_MINUS_F1 2
+#define TL_VORONOI_EDGE 3
+#define TL_VORONOI_CELL_VALUE 4
+#define TL_VORONOI_CELL_ID 5
+#define TL_VORONOI_POSITION 6
+#define TL_VORONOI_SMOOTH_F1 7
+
+#define _TL_VOR_MAX_RING 64
+
+#if TL_W == 1
+#define _TL_ANY(m) (m)
+#else
+#define _TL_ANY(m) any(m)
+#endif
+
+// ---- private --------------------------------------------------------------------------------
+
+// A monotone "key" of the distance: d^2 (euclidean), d (manhattan, chebyshev), d^e (minkowski).
+inline realv _tl_vor_key(realv dx, realv dy, int metric, real_t e)
+{
+    realv ax = TL_FABS(dx), ay = TL_FABS(dy);
+    if (metric == TL_VORONOI_EUCLIDEAN)
+        return dx * dx + dy * dy;
+    if (metric == TL_VORONOI_MANHATTAN)
+        return ax + ay;
+    if (metric == TL_VORONOI_CHEBYSHEV)
+        return TL_SELECT(ax, ay, ay > ax);
+    return pow(ax, (realv)e) + pow(ay, (realv)e);
+}
+
+inline realv _tl_vor_key_of(realv d, int metric, real_t e)
+{
+    if (metric == TL_VORONOI_EUCLIDEAN)
+        return d * d;
+    if (metric == TL_VORONOI_MINKOWSKI)
+        return pow(d, (realv)e);
+    return d;
+}
+
+inline realv _tl_vor_dist_of(realv key, int metric, real_t e)
+{
+    if (metric == TL_VORONOI_EUCLIDEAN)
+        return sqrt(key);
+    if (metric == TL_VORONOI_MINKOWSKI)
+        return pow(key, (realv)((real_t)1 / e));
+    return key;
+}
+
+// The hash term of cell c + a along one axis (wrapped modulo the period when tiled).
+inline uintv _tl_vor_term(uintv c, int a, coord_t period, uint prime)
+{
+    if (period > (coord_t)0) {
+        int per = (int)period;
+        intv w = (TL_AS(int, c) + a) % per;
+        w = TL_SELECT(w, w + per, w < 0);
+        return TL_AS(uint, w) * prime;
+    }
+    return (c + (uint)a) * prime;
+}
+
+inline uintv _tl_vor_wrap_cell(uintv c, int a, coord_t period)
+{
+    return _tl_vor_term(c, a, period, 1u);
+}
+
+typedef struct {
+    uintv cx, cy;  // the point's cell (wrapped when tiled)
+    realv fx, fy;  // its fraction
+    realv m;       // min(fx, 1 - fx, fy, 1 - fy)
+    uint s;        // mix(seed)
+    coord_t period;
+    real_t jitter;
+} _tl_vor_point;
+
+// Site of cell (cx + a, cy + b) relative to the point's cell origin, and its hash.
+inline void _tl_vor_site(const _tl_vor_point *q, int a, int b, realv *sx, realv *sy,
+                         uintv *h)
+{
+    *h = tl_hash_mixv(_tl_vor_term(q->cx, a, q->period, TL_PX) ^
+                      _tl_vor_term(q->cy, b, q->period, TL_PY) ^ q->s);
+    realv u = TL_REAL(*h & 0xFFFFu) * (real_t)0x1p-16;
+    realv v = TL_REAL(*h >> 16) * (real_t)0x1p-16;
+    *sx = (real_t)a + ((real_t)0.5 + q->jitter * (u - (real_t)0.5));
+    *sy = (real_t)b + ((real_t)0.5 + q->jitter * (v - (real_t)0.5));
+}
+
+// Lower bound B(r) on the distance from p to any site in ring r >= 1.
+inline realv _tl_vor_bound(const _tl_vor_point *q, int r)
+{
+    return (real_t)(r - 1) + q->m + ((real_t)1 - q->jitter) * (real_t)0.5;
+}
+
+typedef struct {
+    realv k1, k2;     // keys of the nearest and second nearest sites
+    realv s1x, s1y;   // nearest site, relative to the point's cell origin
+    uintv h1;         // its hash
+    intv t1;          // its tie key: 64 b + a (smaller row, then column, wins)
+    intv a1, b1;      // its cell offset
+} _tl_vor_best;
+
+inline void _tl_vor_visit(const _tl_vor_point *q, _tl_vor_best *best, int a, int b,
+                          int metric, real_t e)
+{
+    realv sx, sy;
+    uintv h;
+    _tl_vor_site(q, a, b, &sx, &sy, &h);
+    realv key = _tl_vor_key(sx - q->fx, sy - q->fy, metric, e);
+    int tie = 64 * b + a;
+    rmaskv closer = key < best->k1 || (key == best->k1 && TL_RMASK(tie < best->t1));
+    intv icloser = TL_CONVERT(int, closer);
+    best->k2 = TL_SELECT(TL_SELECT(best->k2, key, key < best->k2), best->k1, closer);
+    best->k1 = TL_SELECT(best->k1, key, closer);
+    best->s1x = TL_SELECT(best->s1x, sx, closer);
+    best->s1y = TL_SELECT(best->s1y, sy, closer);
+    best->h1 = TL_SELECT(best->h1, h, icloser);
+    best->t1 = TL_SELECT(best->t1, (intv)tie, icloser);
+    best->a1 = TL_SELECT(best->a1, (intv)a, icloser);
+    best->b1 = TL_SELECT(best->b1, (intv)b, icloser);
+}
+
+// Visit every cell of ring r (r = 0: the point's own cell).
+inline void _tl_vor_ring(const _tl_vor_point *q, _tl_vor_best *best, int r, int metric,
+                         real_t e)
+{
+    for (int b = -r; b <= r; ++b) {
+        int step = (b == -r || b == r) ? 1 : 2 * r;
+        for (int a = -r; a <= r; a += (r == 0 ? 1 : step))
+            _tl_vor_visit(q, best, a, b, metric, e);
+    }
+}
+
+// Edge pass: the smallest distance from p to the bisector of the nearest site and another
+// site of ring r.
+inline void _tl_vor_edge_ring(const _tl_vor_point *q, const _tl_vor_best *best, int r,
+                              realv *edge)
+{
+    for (int b = -r; b <= r; ++b) {
+        int step = (b == -r || b == r) ? 1 : 2 * r;
+        for (int a = -r; a <= r; a += (r == 0 ? 1 : step)) {
+            realv sx, sy;
+            uintv h;
+            _tl_vor_site(q, a, b, &sx, &sy, &h);
+            rmaskv other = TL_RMASK((intv)(64 * b + a) != best->t1);
+            realv dx = sx - q->fx, dy = sy - q->fy;
+            realv ex = sx - best->s1x, ey = sy - best->s1y;
+            realv bis = (dx * dx + dy * dy - best->k1) / ((real_t)2 * sqrt(ex * ex + ey * ey));
+            *edge = TL_SELECT(*edge, bis, other && bis < *edge);
+        }
+    }
+}
+
+// Smooth-F1 pass: sum of exp(-(d_k - d1) / s) over the sites of ring r with d_k < cut.
+inline void _tl_vor_smooth_ring(const _tl_vor_point *q, int r, int metric, real_t e,
+                                real_t smoothness, realv d1, realv cut, realv *sum)
+{
+    for (int b = -r; b <= r; ++b) {
+        int step = (b == -r || b == r) ? 1 : 2 * r;
+        for (int a = -r; a <= r; a += (r == 0 ? 1 : step)) {
+            realv sx, sy;
+            uintv h;
+            _tl_vor_site(q, a, b, &sx, &sy, &h);
+            realv dk = _tl_vor_dist_of(_tl_vor_key(sx - q->fx, sy - q->fy, metric, e), metric, e);
+            realv term = TL_EXP(-(dk - d1) / smoothness);
+            *sum += TL_SELECT((realv)((real_t)0), term, dk < cut);
+        }
+    }
+}
+
+// The exact nearest (and second nearest) site search of the header.
+inline void _tl_vor_search(coordv px, coordv py, uint seed, coord_t period, real_t jitter,
+                           real_t exponent, int metric, int need_f2, _tl_vor_point *q,
+                           _tl_vor_best *best)
+{
+    uintv n0, n1;
+    tl_lattice2(px, period, &q->cx, &n0, &q->fx);
+    tl_lattice2(py, period, &q->cy, &n1, &q->fy);
+    q->m = TL_FMIN(TL_FMIN(q->fx, (real_t)1 - q->fx), TL_FMIN(q->fy, (real_t)1 - q->fy));
+    q->s = tl_hash_mix1(seed);
+    q->period = period;
+    q->jitter = jitter;
+    const realv inf = (realv)((real_t)INFINITY);
+    best->k1 = best->k2 = inf;
+    best->s1x = best->s1y = (realv)((real_t)0);
+    best->h1 = (uintv)0u;
+    best->t1 = (intv)(1 << 20);
+    best->a1 = best->b1 = (intv)0;
+    _tl_vor_ring(q, best, 0, metric, exponent);
+    _tl_vor_ring(q, best, 1, metric, exponent);
+    for (int r = 2; r < _TL_VOR_MAX_RING; ++r) {
+        realv target = need_f2 ? best->k2 : best->k1;
+        if (!_TL_ANY(target >= _tl_vor_key_of(_tl_vor_bound(q, r), metric, exponent)))
+            break;
+        _tl_vor_ring(q, best, r, metric, exponent);
+    }
+}
+
+// ---- public ---------------------------------------------------------------------------------
+
+// A scalar Voronoi output (everything but position) at lattice positions (px, py).
+TL_INLINE realv tl_voronoi2(coordv px, coordv py, uint seed, coord_t period, real_t jitter,
+                            real_t exponent, real_t smoothness, int metric, int output)
+{
+    _tl_vor_point q;
+    _tl_vor_best best;
+    int need_f2 = output == TL_VORONOI_F2 || output == TL_VORONOI_F2_MINUS_F1;
+    _tl_vor_search(px, py, seed, period, jitter, exponent, metric, need_f2, &q, &best);
+    realv d1 = _tl_vor_dist_of(best.k1, metric, exponent);
+    if (output == TL_VORONOI_F1)
+        return d1;
+    if (output == TL_VORONOI_F2)
+        return _tl_vor_dist_of(best.k2, metric, exponent);
+    if (output == TL_VORONOI_F2_MINUS_F1)
+        return _tl_vor_dist_of(best.k2, metric, exponent) - d1;
+    if (output == TL_VORONOI_CELL_VALUE)
+        return tl_hash_unit(tl_hash_mixv(best.h1 ^ 0x5BD1E995u));
+    if (output == TL_VORONOI_CELL_ID) {
+        uintv ci = _tl_vor_wrap_cell(q.cx, 0, period), cj = _tl_vor_wrap_cell(q.cy, 0, period);
+        ci += TL_AS(uint, best.a1);
+        cj += TL_AS(uint, best.b1);
+        if (period > (coord_t)0) {
+            int per = (int)period;
+            intv wi = TL_AS(int, ci) % per, wj = TL_AS(int, cj) % per;
+            ci = TL_AS(uint, TL_SELECT(wi, wi + per, wi < 0));
+            cj = TL_AS(uint, TL_SELECT(wj, wj + per, wj < 0));
+        }
+        return TL_REAL(((cj & 0xFFFu) << 12) | (ci & 0xFFFu));
+    }
+    if (output == TL_VORONOI_EDGE) {  // Euclidean only (texlib/voronoi.py enforces it)
+        realv edge = (realv)((real_t)INFINITY);
+        for (int r = 0; r < _TL_VOR_MAX_RING; ++r) {
+            if (r >= 2 && !_TL_ANY(d1 + (real_t)2 * edge >= _tl_vor_bound(&q, r)))
+                break;
+            _tl_vor_edge_ring(&q, &best, r, &edge);
+        }
+        return edge;
+    }
+    // smooth f1: d1 - s log sum_k exp(-(d_k - d1) / s) over the sites with d_k < d1 + 12 s
+    if (smoothness <= (real_t)0)
+        return d1;
+    realv sum = (realv)((real_t)0), cut = d1 + (real_t)12 * smoothness;
+    for (int r = 0; r < _TL_VOR_MAX_RING; ++r) {
+        if (r >= 2 && !_TL_ANY(cut >= _tl_vor_bound(&q, r)))
+            break;
+        _tl_vor_smooth_ring(&q, r, metric, exponent, smoothness, d1, cut, &sum);
+    }
+    return d1 - smoothness * TL_LOG(sum);
+}
+
+// The nearest site's position in lattice units (coordinate precision): floor(p) + offset.
+TL_INLINE void tl_voronoi2_position(coordv px, coordv py, uint seed, coord_t period,
+                                    real_t jitter, real_t exponent, int metric, coordv *sx,
+                                    coordv *sy)
+{
+    _tl_vor_point q;
+    _tl_vor_best best;
+    _tl_vor_search(px, py, seed, period, jitter, exponent, metric, 0, &q, &best);
+    *sx = tl_floor_coord(px) + TL_COORD(best.s1x);
+    *sy = tl_floor_coord(py) + TL_COORD(best.s1y);
+}

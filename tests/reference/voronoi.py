@@ -1,0 +1,132 @@
+"""Brute-force float64 reference for texlib's Voronoi textures (docs/noise_spec.md section 8).
+
+It enumerates every site of a generous (2R+1)^2 window of cells around each point, and takes
+the true nearest and second nearest under the metric, with texlib's tie rule (smaller
+distance, then smaller lattice row, then column). It checks that the window provably holds
+everything it needs (every site outside it lies at least R cells away along x or y).
+Vectorised NumPy, chunked over points; clarity over speed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import noise as ref
+
+__all__ = ["METRICS", "OUTPUTS", "sites", "voronoi"]
+
+METRICS = ("euclidean", "manhattan", "chebyshev", "minkowski")
+OUTPUTS = ("f1", "f2", "f2-f1", "edge", "cell_value", "cell_id", "position", "smooth_f1")
+
+
+def sites(ci, cj, seed, jitter, period=None):
+    """Site of cells ``(ci, cj)`` (int64, unwrapped) in absolute lattice coordinates, and the
+    cell's hash."""
+    wi = ci if period is None else np.mod(ci, period)
+    wj = cj if period is None else np.mod(cj, period)
+    h = ref.hash2(wi, wj, seed).astype(np.uint64)
+    u = (h & 0xFFFF).astype(np.float64) / 65536.0
+    v = (h >> 16).astype(np.float64) / 65536.0
+    return ci + 0.5 + jitter * (u - 0.5), cj + 0.5 + jitter * (v - 0.5), h
+
+
+def _key(dx, dy, metric, exponent):
+    ax, ay = np.abs(dx), np.abs(dy)
+    if metric == "euclidean":
+        return dx * dx + dy * dy
+    if metric == "manhattan":
+        return ax + ay
+    if metric == "chebyshev":
+        return np.maximum(ax, ay)
+    return ax**exponent + ay**exponent
+
+
+def _dist(key, metric, exponent):
+    if metric == "euclidean":
+        return np.sqrt(key)
+    if metric == "minkowski":
+        return key ** (1.0 / exponent)
+    return key
+
+
+def voronoi(
+    px,
+    py,
+    seed,
+    *,
+    jitter=1.0,
+    metric="euclidean",
+    exponent=3.0,
+    output="f1",
+    smoothness=0.0,
+    period=None,
+    window=4,
+    chunk=20000,
+):
+    """Voronoi ``output`` at lattice positions ``(px, py)`` (float64 arrays).
+
+    Returns float64 values (``position``: a ``(..., 2)`` array in lattice units, wrapped into
+    ``[0, period)`` when tiled). Raises AssertionError if ``window`` is too small to be exact.
+    """
+    px, py = np.broadcast_arrays(np.asarray(px, np.float64), np.asarray(py, np.float64))
+    shape = px.shape
+    fx_all, fy_all = px.reshape(-1), py.reshape(-1)
+    r = window
+    offs = np.arange(-r, r + 1)
+    ob, oa = (g.reshape(-1) for g in np.meshgrid(offs, offs, indexing="ij"))  # rows b, cols a
+    tie = 64 * ob + oa
+    out = []
+    for start in range(0, fx_all.size, chunk):
+        x = fx_all[start : start + chunk, None]
+        y = fy_all[start : start + chunk, None]
+        cx, cy = np.floor(x), np.floor(y)
+        ci = cx.astype(np.int64) + oa[None, :]
+        cj = cy.astype(np.int64) + ob[None, :]
+        sx, sy, h = sites(ci, cj, seed, jitter, period)
+        key = _key(sx - x, sy - y, metric, exponent)
+        order = np.lexsort((np.broadcast_to(tie, key.shape), key), axis=1)
+        first, second = order[:, 0], order[:, 1]
+        rows = np.arange(key.shape[0])
+        k1, k2 = key[rows, first], key[rows, second]
+        d1, d2 = _dist(k1, metric, exponent), _dist(k2, metric, exponent)
+        m = np.minimum(np.minimum(x - cx, 1 - (x - cx)), np.minimum(y - cy, 1 - (y - cy)))[:, 0]
+        bound = r + m + (1 - jitter) / 2  # every site outside the window is at least this far
+        need = d2 if output in ("f2", "f2-f1") else d1
+        assert (need < bound).all(), "reference window too small"
+        if output == "f1":
+            res = d1
+        elif output == "f2":
+            res = d2
+        elif output == "f2-f1":
+            res = d2 - d1
+        elif output == "cell_value":
+            res = ref._white(ref.mix(h[rows, first] ^ 0x5BD1E995).astype(np.uint64))
+        elif output == "cell_id":
+            i = ci[rows, first] if period is None else np.mod(ci[rows, first], period)
+            j = cj[rows, first] if period is None else np.mod(cj[rows, first], period)
+            res = (np.mod(j, 4096) * 4096 + np.mod(i, 4096)).astype(np.float64)
+        elif output == "position":
+            pos = np.stack([sx[rows, first], sy[rows, first]], axis=-1)
+            res = pos if period is None else np.mod(pos, period)
+        elif output == "edge":
+            s1x, s1y = sx[rows, first][:, None], sy[rows, first][:, None]
+            sep = np.sqrt((sx - s1x) ** 2 + (sy - s1y) ** 2)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                bis = (key - k1[:, None]) / (2 * sep)
+            bis[rows, first] = np.inf
+            res = bis.min(axis=1)
+            assert (d1 + 2 * res < bound).all(), "reference window too small for edge"
+        elif output == "smooth_f1":
+            if smoothness == 0:
+                res = d1
+            else:
+                dk = _dist(key, metric, exponent)
+                cut = d1 + 12 * smoothness
+                assert (cut < bound).all(), "reference window too small for smooth_f1"
+                terms = np.where(dk < cut[:, None], np.exp(-(dk - d1[:, None]) / smoothness), 0)
+                res = d1 - smoothness * np.log(terms.sum(axis=1))
+        else:
+            raise ValueError(f"unknown output {output!r}")
+        out.append(res)
+    result = np.concatenate(out)
+    return result.reshape(shape + ((2,) if output == "position" else ()))

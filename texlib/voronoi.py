@@ -1,0 +1,198 @@
+"""Voronoi (Worley) cell textures as field generators, exact at every jitter.
+
+One jittered site per lattice cell; ``scale`` lattice cells across the unit square, like the
+noises. The search behind every output provably finds the nearest sites (the argument is in
+the header of ``kernels/voronoi/cells.cl``), so full jitter costs no artefacts.
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+from . import codegen
+from ._validate import check_choice, check_real
+from .noise import Generator, _check_at, _check_common
+
+__all__ = ["VoronoiMetric", "VoronoiOutput", "voronoi"]
+
+
+class VoronoiMetric(IntEnum):
+    """Mirrors the ``TL_VORONOI_<METRIC>`` defines of ``kernels/voronoi/cells.cl``."""
+
+    EUCLIDEAN = 0
+    MANHATTAN = 1
+    CHEBYSHEV = 2
+    MINKOWSKI = 3
+
+
+class VoronoiOutput(IntEnum):
+    """Mirrors the ``TL_VORONOI_<OUTPUT>`` defines of ``kernels/voronoi/cells.cl``."""
+
+    F1 = 0
+    F2 = 1
+    F2_MINUS_F1 = 2
+    EDGE = 3
+    CELL_VALUE = 4
+    CELL_ID = 5
+    POSITION = 6
+    SMOOTH_F1 = 7
+
+
+_METRICS = {m.name.lower(): m for m in VoronoiMetric}
+_OUTPUTS = {o.name.lower().replace("_minus_", "-"): o for o in VoronoiOutput}
+
+
+class Voronoi(Generator):
+    """A Voronoi generator node (2D)."""
+
+    def __init__(self, at, scale, seed, tileable, jitter, metric, exponent, output, smoothness):
+        super().__init__(
+            "voronoi",
+            "tl_voronoi2",
+            "voronoi/cells.cl",
+            at,
+            scale,
+            seed,
+            tileable,
+            extra=(jitter, exponent, smoothness),
+        )
+        self.metric, self.output = metric, output
+        self.channels = 2 if output == VoronoiOutput.POSITION else 1
+
+    def key(self):
+        return ("voronoi", self.tileable, int(self.metric), int(self.output))
+
+    def call(self, positions, seed, period, extra):
+        jitter, exponent, smoothness = extra
+        return (
+            f"tl_voronoi2({', '.join(positions)}, {seed}, {period}, (real_t){jitter}, "
+            f"(real_t){exponent}, (real_t){smoothness}, {int(self.metric)}, "
+            f"{int(self.output)})"
+        )
+
+    def emit(self, em, args, reals, uints):
+        if self.output != VoronoiOutput.POSITION:
+            return super().emit(em, args, reals, uints)
+        scale, jitter, exponent, _ = reals
+        px, py = self.lattice_positions(em, args, scale)
+        period = scale if self.tileable else "(coord_t)0"
+        sx, sy = em.fresh(), em.fresh()
+        em.line(f"coordv {sx}, {sy};")
+        em.line(
+            f"tl_voronoi2_position({px}, {py}, {uints[0]}, {period}, (real_t){jitter}, "
+            f"(real_t){exponent}, {int(self.metric)}, &{sx}, &{sy});"
+        )
+        names = []
+        for s in (sx, sy):
+            texture = f"({s} / {scale})"
+            if self.tileable:  # sites wrap: positions are periodic in [0, 1)
+                texture = f"({texture} - floor({texture}))"
+            names.append(em.declare("coord", texture))
+        return codegen.Val("coord", tuple(names))
+
+    def describe(self):
+        name = next(k for k, v in _OUTPUTS.items() if v == self.output)
+        metric = next(k for k, v in _METRICS.items() if v == self.metric)
+        extra = ", tileable=True" if self.tileable else ""
+        return (
+            f"voronoi(scale={self.scale:g}, seed={self.seed}, jitter={self.extra[0]:g}, "
+            f"metric={metric!r}, output={name!r}{extra})"
+        )
+
+
+def voronoi(
+    *,
+    scale=1.0,
+    seed=0,
+    jitter=1.0,
+    metric="euclidean",
+    exponent=3.0,
+    output="f1",
+    smoothness=0.0,
+    tileable=False,
+    at=None,
+):
+    """Voronoi cell texture: distances to, and properties of, the nearest jittered sites.
+
+    Parameters
+    ----------
+    scale : float
+        Lattice cells per unit of ``at`` (> 0); one site per cell.
+    seed : int
+        In [0, 2**32 - 1].
+    jitter : float
+        In [0, 1]: 0 puts every site at its cell's centre (a regular grid), 1 lets a site be
+        anywhere in its cell. Exact at every value.
+    metric : {"euclidean", "manhattan", "chebyshev", "minkowski"}
+        Distance, in lattice-cell units; ``minkowski`` uses ``exponent``.
+    exponent : float
+        Minkowski exponent (> 0; 1 is manhattan, 2 euclidean, large values approach
+        chebyshev).
+    output : str
+        ``"f1"`` (distance to the nearest site), ``"f2"`` (second nearest), ``"f2-f1"``,
+        ``"edge"`` (Euclidean distance to the border of the nearest site's cell: 0 on borders,
+        1-Lipschitz; ``metric="euclidean"`` only), ``"cell_value"`` (a hash of the nearest
+        cell, uniform in [0, 1)), ``"cell_id"`` (``(j mod 4096) * 4096 + (i mod 4096)`` for
+        the nearest cell ``(i, j)``: an integer below 2**24, exact in float32), ``"position"``
+        (2 channels: the nearest site in texture coordinates; in [0, 1) when tileable),
+        ``"smooth_f1"`` (``-s log sum_k exp(-d_k / s)`` with ``s = smoothness``, over the
+        sites with ``d_k < F1 + 12 s``; F1 when ``s = 0``).
+    smoothness : float
+        ``s >= 0`` of ``smooth_f1`` (lattice units).
+    tileable : bool
+        Sites wrap at the unit square (``scale`` must be an integer).
+    at : tuple of 2 fields or numbers, optional
+        Where to evaluate (texture coordinates); default ``(x, y)``.
+
+    Returns
+    -------
+    Field
+        1 channel (2 for ``output="position"``). Distances are in lattice-cell units, >= 0;
+        ``f2 >= f1``; ``f1`` is 1-Lipschitz under its metric.
+
+    Raises
+    ------
+    ValueError
+        For jitter outside [0, 1], a non-positive or non-finite exponent, a negative
+        smoothness, an unknown metric or output, ``edge`` with a non-Euclidean metric, or the
+        errors of :func:`texlib.perlin` (scale, seed, tileable, at).
+
+    Notes
+    -----
+    Kernel ``kernels/voronoi/cells.cl`` (its header states why the adaptive ring search is
+    exact and the tie rule: smaller distance, then smaller lattice row, then column); digest
+    section 3. Usable as the base of :func:`texlib.fbm`, :func:`texlib.turbulence` and
+    :func:`texlib.ridged` (1-channel outputs).
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> cells = tl.voronoi(scale=8, seed=3, output="f1")
+    >>> cells.render((32, 32)).shape
+    (32, 32)
+    """
+    scale, seed = _check_common(scale, seed, tileable)
+    jitter = check_real("jitter", jitter, low=0, high=1)
+    exponent = check_real("exponent", exponent, low=0, low_open=True)
+    smoothness = check_real("smoothness", smoothness, low=0)
+    check_choice("metric", metric, tuple(_METRICS))
+    check_choice("output", output, tuple(_OUTPUTS))
+    if output == "edge" and metric != "euclidean":
+        raise ValueError(
+            f"output='edge' is the Euclidean distance to the cell border and needs "
+            f"metric='euclidean', got metric={metric!r}"
+        )
+    at = _check_at(at)
+    if len(at) != 2:
+        raise ValueError(f"at must have 2 components (voronoi is 2D), got {len(at)}")
+    return Voronoi(
+        at,
+        scale,
+        seed,
+        tileable,
+        jitter,
+        _METRICS[metric],
+        exponent,
+        _OUTPUTS[output],
+        smoothness,
+    )
