@@ -31,6 +31,7 @@ sys.path[:0] = [str(HERE), str(HERE.parent / "tests")]
 
 import peers  # noqa: E402
 from reference import noise as ref  # noqa: E402
+from reference import voronoi as vref  # noqa: E402
 from timing import median_time, msamples_per_s  # noqa: E402
 
 import texlib as tl  # noqa: E402
@@ -87,6 +88,13 @@ def workloads():
         n = ref.perlin2(5 * x_, 5 * y_, SEED)
         return (1 + np.sin(50 * ((x_ + n) / 2))) / 2
 
+    def voronoi_ref(output):
+        def run(shape, region):
+            px, py = _positions(shape, region)
+            return vref.voronoi(px, py, SEED, output=output)
+
+        return run
+
     return [
         Workload(
             "perlin 2D", tl.perlin(scale=SCALE, seed=SEED), plain_ref(ref.perlin2), "perlin2d"
@@ -123,6 +131,15 @@ def workloads():
         ),
         Workload("white", tl.white_noise(scale=2048, seed=SEED), white_ref, "white2d"),
         Workload("marble", tl.marble(seed=SEED), marble_ref, None),
+        Workload(
+            "voronoi F1", tl.voronoi(scale=SCALE, seed=SEED), voronoi_ref("f1"), "cellular_f1"
+        ),
+        Workload(
+            "voronoi edge",
+            tl.voronoi(scale=SCALE, seed=SEED, output="edge"),
+            voronoi_ref("edge"),
+            "cellular_f1",
+        ),
     ]
 
 
@@ -265,6 +282,25 @@ def markdown(result):
                     f"{ours / theirs:.2f} |"
                 )
         lines.append("")
+    study = result.get("voronoi")
+    if study:
+        lines += [
+            "",
+            "Voronoi at full jitter (400,000 random points): how often the exact "
+            "search must look beyond 3x3 cells, and how often a 3x3-only search (what the "
+            "peers do at jitter 1) is wrong, on texlib's sites:",
+            "",
+            "| output | needs ring 2 | 3x3-only mismatch rate | 3x3-only max error |",
+            "|---|---:|---:|---:|",
+        ]
+        for name in ("f1", "f2", "edge"):
+            row = study[name]
+            lines.append(
+                f"| {name} | {row['ring2_rate']:.2e} | {row['mismatch_3x3']:.2e} | "
+                f"{row['max_err_3x3']:.3f} |"
+            )
+        speeds = ", ".join(f"{k}: {v:.0f}" for k, v in study["speed"].items())
+        lines += ["", f"texlib F1 Msamples/s by jitter ({speeds}).", ""]
     if result["latency"]:
         cold, warm = result["latency"]
         lines.append(

@@ -62,10 +62,10 @@ def test_gallery_renders_every_panel_and_an_index(tmp_path, capsys):
 
     assert cli.main(["gallery", "--out", str(tmp_path), "--size", "32"]) == 0
     names = [p.stem for p in panels()]
-    assert len(names) == 12
+    assert len(names) == 18
     for name in names:
         img = read_image(tmp_path / f"{name}.png")
-        assert img.shape == (32, 32)
+        assert img.shape[:2] == (32, 32)
         assert img.max() > img.min()  # not blank
     index = (tmp_path / "index.html").read_text()
     for title in (
@@ -81,9 +81,15 @@ def test_gallery_renders_every_panel_and_an_index(tmp_path, capsys):
         "Bands",
         "noise(5x, 5y)",
         "Marble",
+        "Voronoi F1",
+        "Voronoi F2 - F1",
+        "Voronoi edge lines",
+        "Voronoi cell colours",
+        "Manhattan and Chebyshev cells",
+        "Cellular fBm",
     ):
         assert title in index
     assert " ms" in index
     out = capsys.readouterr().out
-    assert "[12/12]" in out
+    assert "[18/18]" in out
     assert not list(tmp_path.glob(".*tmp"))

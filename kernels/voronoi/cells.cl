@@ -109,16 +109,24 @@ typedef struct {
     real_t jitter;
 } _tl_vor_point;
 
-// Site of cell (cx + a, cy + b) relative to the point's cell origin, and its hash.
-inline void _tl_vor_site(const _tl_vor_point *q, int a, int b, realv *sx, realv *sy,
-                         uintv *h)
+// Site of the cell whose hash terms are tx, ty, at offset (a, b) from the point's cell,
+// relative to the point's cell origin, and its hash.
+inline void _tl_vor_site_h(const _tl_vor_point *q, uintv tx, uintv ty, int a, int b,
+                           realv *sx, realv *sy, uintv *h)
 {
-    *h = tl_hash_mixv(_tl_vor_term(q->cx, a, q->period, TL_PX) ^
-                      _tl_vor_term(q->cy, b, q->period, TL_PY) ^ q->s);
+    *h = tl_hash_mixv(tx ^ ty ^ q->s);
     realv u = TL_REAL(*h & 0xFFFFu) * (real_t)0x1p-16;
     realv v = TL_REAL(*h >> 16) * (real_t)0x1p-16;
     *sx = (real_t)a + ((real_t)0.5 + q->jitter * (u - (real_t)0.5));
     *sy = (real_t)b + ((real_t)0.5 + q->jitter * (v - (real_t)0.5));
+}
+
+// Site of cell (cx + a, cy + b) relative to the point's cell origin, and its hash.
+inline void _tl_vor_site(const _tl_vor_point *q, int a, int b, realv *sx, realv *sy,
+                         uintv *h)
+{
+    _tl_vor_site_h(q, _tl_vor_term(q->cx, a, q->period, TL_PX),
+                   _tl_vor_term(q->cy, b, q->period, TL_PY), a, b, sx, sy, h);
 }
 
 // Lower bound B(r) on the distance from p to any site in ring r >= 1.
@@ -135,12 +143,9 @@ typedef struct {
     intv a1, b1;      // its cell offset
 } _tl_vor_best;
 
-inline void _tl_vor_visit(const _tl_vor_point *q, _tl_vor_best *best, int a, int b,
-                          int metric, real_t e)
+inline void _tl_vor_consider(const _tl_vor_point *q, _tl_vor_best *best, int a, int b,
+                             realv sx, realv sy, uintv h, int metric, real_t e)
 {
-    realv sx, sy;
-    uintv h;
-    _tl_vor_site(q, a, b, &sx, &sy, &h);
     realv key = _tl_vor_key(sx - q->fx, sy - q->fy, metric, e);
     int tie = 64 * b + a;
     rmaskv closer = key < best->k1 || (key == best->k1 && TL_RMASK(tie < best->t1));
@@ -153,6 +158,35 @@ inline void _tl_vor_visit(const _tl_vor_point *q, _tl_vor_best *best, int a, int
     best->t1 = TL_SELECT(best->t1, (intv)tie, icloser);
     best->a1 = TL_SELECT(best->a1, (intv)a, icloser);
     best->b1 = TL_SELECT(best->b1, (intv)b, icloser);
+}
+
+inline void _tl_vor_visit(const _tl_vor_point *q, _tl_vor_best *best, int a, int b,
+                          int metric, real_t e)
+{
+    realv sx, sy;
+    uintv h;
+    _tl_vor_site(q, a, b, &sx, &sy, &h);
+    _tl_vor_consider(q, best, a, b, sx, sy, h, metric, e);
+}
+
+// The 3x3 block (rings 0 and 1), fully unrolled, each axis' hash terms computed once.
+inline void _tl_vor_block3(const _tl_vor_point *q, _tl_vor_best *best, int metric, real_t e)
+{
+    uintv tx[3], ty[3];
+    for (int k = 0; k < 3; ++k) {
+        tx[k] = _tl_vor_term(q->cx, k - 1, q->period, TL_PX);
+        ty[k] = _tl_vor_term(q->cy, k - 1, q->period, TL_PY);
+    }
+#pragma unroll
+    for (int b = -1; b <= 1; ++b) {
+#pragma unroll
+        for (int a = -1; a <= 1; ++a) {
+            realv sx, sy;
+            uintv h;
+            _tl_vor_site_h(q, tx[a + 1], ty[b + 1], a, b, &sx, &sy, &h);
+            _tl_vor_consider(q, best, a, b, sx, sy, h, metric, e);
+        }
+    }
 }
 
 // Visit every cell of ring r (r = 0: the point's own cell).
@@ -221,8 +255,7 @@ inline void _tl_vor_search(coordv px, coordv py, uint seed, coord_t period, real
     best->h1 = (uintv)0u;
     best->t1 = (intv)(1 << 20);
     best->a1 = best->b1 = (intv)0;
-    _tl_vor_ring(q, best, 0, metric, exponent);
-    _tl_vor_ring(q, best, 1, metric, exponent);
+    _tl_vor_block3(q, best, metric, exponent);
     for (int r = 2; r < _TL_VOR_MAX_RING; ++r) {
         realv target = need_f2 ? best->k2 : best->k1;
         if (!_TL_ANY(target >= _tl_vor_key_of(_tl_vor_bound(q, r), metric, exponent)))

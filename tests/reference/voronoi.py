@@ -62,11 +62,13 @@ def voronoi(
     period=None,
     window=4,
     chunk=20000,
+    check=True,
 ):
     """Voronoi ``output`` at lattice positions ``(px, py)`` (float64 arrays).
 
     Returns float64 values (``position``: a ``(..., 2)`` array in lattice units, wrapped into
-    ``[0, period)`` when tiled). Raises AssertionError if ``window`` is too small to be exact.
+    ``[0, period)`` when tiled). Raises AssertionError if ``window`` is too small to be exact,
+    unless ``check=False`` (used to measure what a too-small window gets wrong).
     """
     px, py = np.broadcast_arrays(np.asarray(px, np.float64), np.asarray(py, np.float64))
     shape = px.shape
@@ -92,7 +94,7 @@ def voronoi(
         m = np.minimum(np.minimum(x - cx, 1 - (x - cx)), np.minimum(y - cy, 1 - (y - cy)))[:, 0]
         bound = r + m + (1 - jitter) / 2  # every site outside the window is at least this far
         need = d2 if output in ("f2", "f2-f1") else d1
-        assert (need < bound).all(), "reference window too small"
+        assert not check or (need < bound).all(), "reference window too small"
         if output == "f1":
             res = d1
         elif output == "f2":
@@ -115,14 +117,14 @@ def voronoi(
                 bis = (key - k1[:, None]) / (2 * sep)
             bis[rows, first] = np.inf
             res = bis.min(axis=1)
-            assert (d1 + 2 * res < bound).all(), "reference window too small for edge"
+            assert not check or (d1 + 2 * res < bound).all(), "window too small for edge"
         elif output == "smooth_f1":
             if smoothness == 0:
                 res = d1
             else:
                 dk = _dist(key, metric, exponent)
                 cut = d1 + 12 * smoothness
-                assert (cut < bound).all(), "reference window too small for smooth_f1"
+                assert not check or (cut < bound).all(), "window too small for smooth_f1"
                 terms = np.where(dk < cut[:, None], np.exp(-(dk - d1[:, None]) / smoothness), 0)
                 res = d1 - smoothness * np.log(terms.sum(axis=1))
         else:
