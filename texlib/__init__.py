@@ -37,6 +37,7 @@ from .field import (
 )
 from .noise import fbm, perlin, ridged, turbulence, value_noise, white_noise
 from .patterns import bands, marble
+from .texture import texture
 from .voronoi import voronoi
 
 __version__ = "0.1.0"
@@ -69,6 +70,7 @@ __all__ = [
     "sqrt",
     "stack",
     "tan",
+    "texture",
     "turbulence",
     "value_noise",
     "voronoi",

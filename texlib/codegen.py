@@ -2,8 +2,9 @@
 
 The graph's *structure* (which nodes, how connected, structural attributes such as
 ``tileable``) becomes source code; its *numbers* become two argument arrays, ``P`` (scales,
-gains, constants, as ``coord_t``) and ``U`` (seeds, octave counts, as ``uint``). So a new seed
-never rebuilds, and two graphs of equal structure share one program.
+gains, constants, as ``coord_t``) and ``U`` (seeds, octave counts, as ``uint``), and its images
+(texture lookups) buffer arguments ``B0, B1, ...``. So a new seed never rebuilds, and two
+graphs of equal structure share one program.
 
 Only the nodes the output depends on are visited (a DAG walk from the output, each node once,
 shared nodes computed once). Each node emits a few lines through :class:`Emitter`; the values
@@ -59,6 +60,7 @@ class Emitter:
     def __init__(self):
         self.lines = []
         self._count = 0
+        self.buffers = []  # the current node's buffer argument names (B0, B1, ...)
 
     def fresh(self, prefix="v"):
         """Return a new variable name."""
@@ -134,6 +136,7 @@ class Generated:
     source: str
     n_reals: int
     n_uints: int
+    n_buffers: int
     channels: int
     options: tuple
     width: int
@@ -174,7 +177,7 @@ def generate(root, facts, precision, out_dtype):
     em = Emitter()
     values = {}
     includes = []
-    n_reals = n_uints = 0
+    n_reals = n_uints = n_buffers = 0
     for node in order:
         for name in node.includes:
             if name not in includes:
@@ -183,6 +186,8 @@ def generate(root, facts, precision, out_dtype):
         uints = [f"U[{n_uints + i}]" for i in range(node.n_uints)]
         n_reals += node.n_reals
         n_uints += node.n_uints
+        em.buffers = [f"B{n_buffers + i}" for i in range(node.n_buffers)]
+        n_buffers += node.n_buffers
         values[id(node)] = node.emit(em, [values[id(c)] for c in node.inputs], reals, uints)
     result = values[id(root)]
     for k, expr in enumerate(result.exprs):
@@ -197,13 +202,16 @@ def generate(root, facts, precision, out_dtype):
         f"#define TL_CHANNELS {result.channels}",
         "#pragma OPENCL FP_CONTRACT OFF",
         '#include "common/types.cl"',
+        "#define TL_EXTRA_PARAMS "
+        + "".join(f", __global const float *B{i}" for i in range(n_buffers)),
+        "#define TL_EXTRA_ARGS " + "".join(f", B{i}" for i in range(n_buffers)),
         f"#define TL_OUT_T {out_ctype}",
         "typedef TL_OUT_T tl_out_t;",
         *(f'#include "{name}"' for name in includes),
         "",
         "inline __attribute__((always_inline)) void tl_field(coordv x, coordv y,",
         "                     __global const coord_t *P,",
-        "                     __global const uint *U, realv *out)",
+        "                     __global const uint *U, realv *out TL_EXTRA_PARAMS)",
         "{",
         *em.lines,
         "}",
@@ -221,6 +229,7 @@ def generate(root, facts, precision, out_dtype):
         source=inline_includes("\n".join(head), "<generated field>"),
         n_reals=n_reals,
         n_uints=n_uints,
+        n_buffers=n_buffers,
         channels=result.channels,
         options=options,
         width=width,

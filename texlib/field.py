@@ -77,6 +77,7 @@ class Field:
     includes: tuple = ()
     n_reals = 0
     n_uints = 0
+    n_buffers = 0  # image arguments (see buffers())
 
     def key(self):
         """The node's structure: everything that changes its code, no numbers."""
@@ -85,6 +86,10 @@ class Field:
     def params(self):
         """The node's numbers: ``(reals, uints)``, ``n_reals`` and ``n_uints`` long."""
         return (), ()
+
+    def buffers(self):
+        """The node's images: ``n_buffers`` C-contiguous float32 arrays (kernel arguments)."""
+        return ()
 
     def emit(self, em, args, reals, uints):  # pragma: no cover - every node overrides it
         """Write the node's code through ``em``; return its :class:`~texlib.codegen.Val`."""
@@ -194,6 +199,7 @@ class Field:
                 coord(gy.pitch),
                 reals,
                 uints,
+                *self._image_buffers(queue.context),
                 local_size=gen.facts.grid_local_size,
             )
         return out
@@ -244,6 +250,7 @@ class Field:
                 yb,
                 reals,
                 uints,
+                *self._image_buffers(queue.context),
                 local_size=gen.facts.points_local_size,
             )
         result = out[:n].reshape(shape + ((gen.channels,) if gen.channels > 1 else ()))
@@ -279,6 +286,14 @@ class Field:
             cl.Buffer(context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=r),
             cl.Buffer(context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=u),
         )
+
+    def _image_buffers(self, context):
+        mf = cl.mem_flags
+        return [
+            cl.Buffer(context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=image)
+            for node in codegen.topo_order(self)
+            for image in node.buffers()
+        ]
 
     def __repr__(self):
         return f"<texlib.Field {self.describe()}>"

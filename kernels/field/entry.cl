@@ -2,7 +2,7 @@
 //
 // texlib/codegen.py writes, before including this file, the function
 //   void tl_field(coordv x, coordv y, __global const coord_t *P, __global const uint *U,
-//                 realv *out)        // out[TL_CHANNELS]
+//                 realv *out TL_EXTRA_PARAMS)   // out[TL_CHANNELS]
 // that evaluates the fused graph at TL_W sample points, and defines TL_CHANNELS and tl_out_t
 // (float or double, also named by the macro TL_OUT_T). P holds the graph's numbers (scales, gains, constants), U its integers
 // (seeds, octave counts): they are arguments, so a new value never needs a rebuild.
@@ -42,7 +42,7 @@ inline void _tl_store(__global tl_out_t *out, long first, int valid, realv *v)
 __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
                          const long gx, const long gy, const coord_t x0, const coord_t y0,
                          const coord_t dx, const coord_t dy, __global const coord_t *P,
-                         __global const uint *U)
+                         __global const uint *U TL_EXTRA_PARAMS)
 {
     const int r = get_global_id(1);
     const int c0 = get_global_id(0) * TL_W;
@@ -52,18 +52,18 @@ __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
     const coordv x = x0 + (TL_COORD(col) + (coord_t)0.5) * dx;
     const coordv y = (coordv)(y0 + ((coord_t)(gy + r) + (coord_t)0.5) * dy);
     realv v[TL_CHANNELS];
-    tl_field(x, y, P, U, v);
+    tl_field(x, y, P, U, v TL_EXTRA_ARGS);
     _tl_store(out, (long)r * cols + c0, cols - c0 < TL_W ? cols - c0 : TL_W, v);
 }
 
 __kernel void field_points(__global tl_out_t *out, const int n, __global const coord_t *xs,
                            __global const coord_t *ys, __global const coord_t *P,
-                           __global const uint *U)
+                           __global const uint *U TL_EXTRA_PARAMS)
 {
     const int i0 = get_global_id(0) * TL_W;
     if (i0 >= n)
         return;
     realv v[TL_CHANNELS];
-    tl_field(TL_VLOAD(xs + i0), TL_VLOAD(ys + i0), P, U, v);
+    tl_field(TL_VLOAD(xs + i0), TL_VLOAD(ys + i0), P, U, v TL_EXTRA_ARGS);
     _tl_store(out, i0, TL_W, v);
 }

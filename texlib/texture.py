@@ -1,0 +1,123 @@
+"""Images inside the field graph: bilinear texture lookup as a field node."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import codegen
+from ._validate import check_choice, check_real
+from .field import Field, as_field, coords
+
+__all__ = ["texture"]
+
+# scipy.ndimage's border names, mirroring TL_BORDER_* of kernels/common/border.cl
+_MODES = {"reflect": 0, "mirror": 1, "nearest": 2, "wrap": 3, "constant": 4}
+
+
+class Texture(Field):
+    """Bilinear lookup of an image at texture coordinates (``kernels/field/texture.cl``)."""
+
+    includes = ("field/texture.cl",)
+    n_reals = 1  # cval
+    n_uints = 0
+    n_buffers = 1
+
+    def __init__(self, image, mode, cval, at):
+        self.image = image
+        self.mode, self.cval = mode, cval
+        self.inputs = at
+        self.channels = image.shape[2]
+
+    def key(self):
+        # the image's shape is compiled in (its sizes index the taps); its values are not
+        return ("texture", self.image.shape, _MODES[self.mode])
+
+    def params(self):
+        return (self.cval,), ()
+
+    def buffers(self):
+        return (self.image,)
+
+    def emit(self, em, args, reals, uints):
+        rows, cols, channels = self.image.shape
+        u, v = (em.as_coord(a.kind, a.exprs[0]) for a in args)
+        out = em.fresh()
+        em.line(f"realv {out}[{channels}];")
+        em.line(
+            f"tl_texture_bilinear({em.buffers[0]}, {rows}, {cols}, {channels}, "
+            f"{_MODES[self.mode]}, (real_t){reals[0]}, {u}, {v}, {out});"
+        )
+        return codegen.Val("real", tuple(f"{out}[{k}]" for k in range(channels)))
+
+    def describe(self):
+        rows, cols, channels = self.image.shape
+        return f"texture({rows}x{cols}x{channels}, mode={self.mode!r})"
+
+
+def texture(image, *, mode="wrap", cval=0.0, at=None):
+    """An image as a field: bilinear lookup at texture coordinates (digest section 3).
+
+    Pixel ``(r, c)`` of the image sits at texture coordinates ``((c + 0.5) / cols,
+    (r + 0.5) / rows)``, the convention of every texlib render, so ``texture(img).render(
+    img.shape[:2])`` returns ``img``. Between pixel centres the digest's bilinear formula
+    ``T(a,b) = (1-dx)(1-dy)T[i,j] + dx(1-dy)T[i+1,j] + (1-dx)dy T[i,j+1] + dx dy T[i+1,j+1]``
+    interpolates.
+
+    Parameters
+    ----------
+    image : array_like
+        ``(rows, cols)`` or ``(rows, cols, channels)`` with 1-4 channels; float (used as is)
+        or uint8/uint16 (scaled to [0, 1]).
+    mode : {"wrap", "reflect", "mirror", "nearest", "constant"}
+        Border mode outside the image, with scipy.ndimage's meanings (``wrap`` tiles).
+    cval : float
+        The value outside the image for ``mode="constant"``.
+    at : tuple of 2 fields or numbers, optional
+        Where to look up (texture coordinates), default ``(x, y)``: pass a warped position
+        to distort the image, e.g. ``at=(x + 0.05 * perlin(scale=8), y)``.
+
+    Returns
+    -------
+    Field
+        ``channels`` channels (1 for a 2-D image).
+
+    Notes
+    -----
+    Kernel ``kernels/field/texture.cl`` (the taps are gathered lane by lane, so a lookup
+    costs more than a noise octave). The image is a kernel argument: a new image of the same
+    shape does not rebuild.
+
+    Examples
+    --------
+    >>> import numpy as np, texlib as tl
+    >>> img = np.random.default_rng(0).random((8, 8)).astype(np.float32)
+    >>> bool(np.allclose(tl.texture(img).render((8, 8)), img))
+    True
+    """
+    array = np.asarray(image)
+    if array.dtype.kind not in "fu":
+        raise TypeError(f"image must be a float, uint8 or uint16 array, got {array.dtype}")
+    if array.ndim == 2:
+        array = array[:, :, None]
+    if array.ndim != 3 or not 1 <= array.shape[2] <= 4 or 0 in array.shape:
+        raise ValueError(
+            f"image must be (rows, cols) or (rows, cols, 1-4 channels) and non-empty, got "
+            f"shape {np.shape(image)}"
+        )
+    if array.dtype.kind == "u":
+        if array.dtype not in (np.uint8, np.uint16):
+            raise TypeError(f"image must be a float, uint8 or uint16 array, got {array.dtype}")
+        array = array.astype(np.float32) / np.iinfo(array.dtype).max
+    array = np.ascontiguousarray(array, dtype=np.float32)
+    check_choice("mode", mode, tuple(_MODES))
+    cval = check_real("cval", cval)
+    if at is None:
+        at = coords()
+    else:
+        if not isinstance(at, (tuple, list)) or len(at) != 2:
+            raise ValueError(f"at must be a pair (u, v) of fields or numbers, got {at!r}")
+        at = tuple(as_field(a, f"at[{i}]") for i, a in enumerate(at))
+        for i, a in enumerate(at):
+            if a.channels != 1:
+                raise ValueError(f"at[{i}] must be a 1-channel field, got {a.channels}")
+    return Texture(array, mode, cval, tuple(at))
