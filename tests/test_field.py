@@ -336,3 +336,14 @@ def test_operands_must_be_fields_or_numbers():
         bool(x)
     with pytest.raises(TypeError, match="field"):
         tl.show_source(3)
+
+
+def test_threads_can_render_concurrently():
+    from concurrent.futures import ThreadPoolExecutor
+
+    fields = [tl.fbm(tl.perlin(scale=4 + k, seed=k), octaves=3) for k in range(8)]
+    want = [f.render((64, 64)) for f in fields]
+    with ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda f: f.render((64, 64)), fields * 3))
+    for k, img in enumerate(got):
+        assert_array_equal(img, want[k % 8])
