@@ -100,6 +100,8 @@ def write_image(
 
     Examples
     --------
+    >>> import numpy as np
+    >>> from texlib import io as tio
     >>> rgba = np.zeros((13, 7, 4), np.float32)
     >>> tio.write_image("rgba.exr", rgba, bits=16).name  # half-float OpenEXR
     'rgba.exr'
@@ -173,6 +175,8 @@ def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike = None) -> 
 
     Examples
     --------
+    >>> import numpy as np
+    >>> from texlib import io as tio
     >>> path = tio.write_image("gray.tif", np.full((13, 7), 1000, np.uint16))
     >>> tio.read_image(path).dtype, tio.read_image(path).shape
     (dtype('uint16'), (13, 7))
