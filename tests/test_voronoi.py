@@ -11,7 +11,10 @@ from reference import voronoi as vref
 import texlib as tl
 
 ATOL = 2e-6  # float32 distances (lattice units, values up to ~2) vs float64
-ATOL_MINKOWSKI = 3e-5  # through float pow(); measured 1.1e-5 at exponent 0.5
+# minkowski goes through float pow() and the 1/e-th power amplifies its rounding: measured
+# relative error 1.2e-5 at e = 0.5, 1.4e-4 at e = 0.25 (float32; precision="float64" is exact)
+ATOL_MINKOWSKI = 3e-5
+RTOL_MINKOWSKI = 3e-4
 GAP = 1e-5  # nearest sites closer than this in distance may swap under float32 rounding
 
 rng = np.random.default_rng(20261214)
@@ -38,11 +41,14 @@ def _check(field_kw, xs, ys, scale=1.0, window=4):
             clear = clear[..., None] & np.ones(2, bool)
             want = want / scale
         assert clear.mean() > 0.99
-        atol = ATOL_MINKOWSKI if field_kw.get("metric") == "minkowski" else ATOL
-        assert_allclose(got[clear], want[clear], rtol=0, atol=atol)
+        minkowski = field_kw.get("metric") == "minkowski"
+        atol = ATOL_MINKOWSKI if minkowski else ATOL
+        assert_allclose(got[clear], want[clear], rtol=RTOL_MINKOWSKI * minkowski, atol=atol)
         return got.size
-    atol = ATOL_MINKOWSKI if field_kw.get("metric") == "minkowski" else ATOL
-    assert_allclose(got, want, rtol=0, atol=atol * (4 if output == "smooth_f1" else 1))
+    minkowski = field_kw.get("metric") == "minkowski"
+    atol = ATOL_MINKOWSKI if minkowski else ATOL
+    rtol = RTOL_MINKOWSKI if minkowski else 0
+    assert_allclose(got, want, rtol=rtol, atol=atol * (4 if output == "smooth_f1" else 1))
     return got.size
 
 
@@ -66,15 +72,16 @@ def test_matches_brute_force_for_every_metric_and_jitter(metric, jitter, output)
     )
 
 
-@pytest.mark.parametrize("exponent", [0.5, 1.5, 4.0])
+@pytest.mark.parametrize("exponent", [0.25, 0.5, 1.5, 4.0])
 def test_minkowski_exponents(exponent):
-    xs, ys = _points(12000, seed=3)
+    # small exponents inflate distances (the reference window grows with them)
+    xs, ys = _points(3000 if exponent < 0.5 else 12000, seed=3)
     for output in ("f1", "f2"):
         _check(
             {"seed": 5, "metric": "minkowski", "exponent": exponent, "output": output},
             xs,
             ys,
-            window=10 if exponent < 1 else 4,
+            window=16 if exponent < 0.5 else (10 if exponent < 1 else 4),
         )
 
 
@@ -209,6 +216,8 @@ def test_composes_with_the_field_graph():
         ({"jitter": 1.5}, "jitter"),
         ({"jitter": -0.1}, "jitter"),
         ({"exponent": 0}, "exponent"),
+        ({"exponent": 0.2}, "exponent"),
+        ({"smoothness": 4.5}, "smoothness"),
         ({"exponent": float("nan")}, "exponent"),
         ({"metric": "cosine"}, "metric"),
         ({"output": "f3"}, "output"),

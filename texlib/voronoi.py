@@ -126,8 +126,9 @@ def voronoi(
     metric : {"euclidean", "manhattan", "chebyshev", "minkowski"}
         Distance, in lattice-cell units; ``minkowski`` uses ``exponent``.
     exponent : float
-        Minkowski exponent (> 0; 1 is manhattan, 2 euclidean, large values approach
-        chebyshev).
+        Minkowski exponent, >= 0.25 (1 is manhattan, 2 euclidean, large values approach
+        chebyshev; below 1 distances grow like 2**(1/exponent), and 0.25 keeps the exact
+        search within 128 rings of cells).
     output : str
         ``"f1"`` (distance to the nearest site), ``"f2"`` (second nearest), ``"f2-f1"``,
         ``"edge"`` (Euclidean distance to the border of the nearest site's cell: 0 on borders,
@@ -138,7 +139,7 @@ def voronoi(
         ``"smooth_f1"`` (``-s log sum_k exp(-d_k / s)`` with ``s = smoothness``, over the
         sites with ``d_k < F1 + 12 s``; F1 when ``s = 0``).
     smoothness : float
-        ``s >= 0`` of ``smooth_f1`` (lattice units).
+        ``s`` of ``smooth_f1``, in [0, 4] lattice units.
     tileable : bool
         Sites wrap at the unit square (``scale`` must be an integer).
     at : tuple of 2 fields or numbers, optional
@@ -153,16 +154,19 @@ def voronoi(
     Raises
     ------
     ValueError
-        For jitter outside [0, 1], a non-positive or non-finite exponent, a negative
-        smoothness, an unknown metric or output, ``edge`` with a non-Euclidean metric, or the
+        For jitter outside [0, 1], an exponent below 0.25 or not finite, a smoothness
+        outside [0, 4], an unknown metric or output, ``edge`` with a non-Euclidean metric, or the
         errors of :func:`texlib.perlin` (scale, seed, tileable, at).
 
     Notes
     -----
     Kernel ``kernels/voronoi/cells.cl`` (its header states why the adaptive ring search is
     exact and the tie rule: smaller distance, then smaller lattice row, then column); digest
-    section 3. Usable as the base of :func:`texlib.fbm`, :func:`texlib.turbulence` and
-    :func:`texlib.ridged` (1-channel outputs).
+    section 3. Against the brute-force float64 reference (``tests/test_voronoi.py``): max
+    error 2e-6 for euclidean, manhattan and chebyshev outputs at every jitter; minkowski goes
+    through float ``pow`` (relative error 1.2e-5 at exponent 0.5, 1.4e-4 at 0.25). Usable
+    as the base of :func:`texlib.fbm`, :func:`texlib.turbulence` and :func:`texlib.ridged`
+    (1-channel outputs).
 
     Examples
     --------
@@ -173,8 +177,9 @@ def voronoi(
     """
     scale, seed = _check_common(scale, seed, tileable)
     jitter = check_real("jitter", jitter, low=0, high=1)
-    exponent = check_real("exponent", exponent, low=0, low_open=True)
-    smoothness = check_real("smoothness", smoothness, low=0)
+    # the bounds keep the exact search finite (kernels/voronoi/cells.cl, _TL_VOR_MAX_RING)
+    exponent = check_real("exponent", exponent, low=0.25)
+    smoothness = check_real("smoothness", smoothness, low=0, high=4)
     check_choice("metric", metric, tuple(_METRICS))
     check_choice("output", output, tuple(_OUTPUTS))
     if output == "edge" and metric != "euclidean":

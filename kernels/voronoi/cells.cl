@@ -42,7 +42,11 @@
 #define TL_VORONOI_POSITION 6
 #define TL_VORONOI_SMOOTH_F1 7
 
-#define _TL_VOR_MAX_RING 64
+// Rings needed in the worst case: F1 <= 2^(1/e) (the own cell's site) and F2 <= 2^(1 + 1/e)
+// under minkowski(e), texlib/voronoi.py allows e >= 0.25 (F2 <= 32) and smoothness <= 4
+// (F1 + 12 s <= 64), and B(r) >= r - 1, so 128 rings always suffice; the loops stop as soon
+// as every point of the vector is settled, which is almost always after the 3x3 block.
+#define _TL_VOR_MAX_RING 128
 
 #if TL_W == 1
 #define _TL_ANY(m) (m)

@@ -74,6 +74,7 @@ def voronoi(
     shape = px.shape
     fx_all, fy_all = px.reshape(-1), py.reshape(-1)
     r = window
+    chunk = max(1, min(chunk, 2_000_000 // (2 * r + 1) ** 2))  # keep each block ~16 MB
     offs = np.arange(-r, r + 1)
     ob, oa = (g.reshape(-1) for g in np.meshgrid(offs, offs, indexing="ij"))  # rows b, cols a
     tie = 64 * ob + oa
