@@ -1,0 +1,118 @@
+// filter/convolve.cl -- separable correlation: gaussian and box (averaging) filters, digest
+// section 3 ("filtering (smoothing, blur, ... averaging)" as a source of procedural textures).
+//
+// Output pixel (r, c) of a plane is
+//     mid(y, x)  = sum_k wy[k] * in(y - ry0 + k, x)        k in [0, ny)   (axis 0 first)
+//     out(r, c)  = sum_k wx[k] * mid(r + oy, c + ox - rx0 + k)             k in [0, nx)
+// with in(.) extended past the plane by the border mode (common/border.cl), as
+// scipy.ndimage.correlate1d applied along axis 0 and then axis 1. The order and the
+// float/double intermediate follow scipy (gaussian_filter, uniform_filter); in constant mode
+// the intermediate is extended with cval again before the second pass, as scipy does, so
+// mid(y, x) = cval for x outside the plane. (oy, ox) place the output inside the input: 0
+// for plain arrays, the halo width when texlib/filters.py has rendered a field with its halo.
+// Weights of any length work: the host folds taps that reach past a whole period of the
+// extension (radius larger than the image) into one period first.
+//
+// Why local memory: a 25-tap pass reads each pixel 25 times. correlate_grid stages its
+// input tile with both halos into local memory once (filter/tile.cl), the border mode
+// applied only there, then runs the vertical pass (aligned vector loads) into a second
+// local tile and the horizontal pass (unaligned vector loads) from it into the output; the
+// intermediate image never touches global memory. Each work-item computes TL_W adjacent
+// columns with explicit vectors (PoCL does not vectorise across work-items by itself).
+// Measured on the 2-core PoCL machine, sigma = 3 (25 taps) on 2048x2048 float32: about 700
+// Msamples/s for the kernel alone, 470-600 end to end into a new array (its page faults
+// included), 1.0-1.6x cv2.GaussianBlur in the same run, the same in every border mode.
+// Where time goes end to end: ~75% kernel, ~15% first-touch page faults of the new output,
+// the rest launch and map/unmap (~0.2 ms).
+//
+// correlate1d_grid is the fallback for tiles that would not fit in local memory (weights
+// longer than a few thousand taps): one axis per launch, taps read from global memory.
+
+#include "filter/tile.cl"
+
+// ---- kernels ------------------------------------------------------------------------------
+
+// Work-group: (gx, gy) work-items computing a tile of tile_rows x (gx * TL_W) output pixels
+// of plane get_global_id(2). stage: (tile_rows + ny - 1) x pitch, mid: tile_rows x pitch
+// reals, pitch = TL_PITCH(gx * TL_W + nx - 1).
+__kernel void correlate_grid(__global real_t *out, const int out_rows, const int out_cols,
+                             __global const real_t *src, const int rows, const int cols,
+                             const int oy, const int ox, __global const real_t *wy,
+                             const int ry0, const int ny, __global const real_t *wx,
+                             const int rx0, const int nx, const int mode, const real_t cval,
+                             const int tile_rows, __local real_t *stage, __local real_t *mid)
+{
+    const int lx = get_local_id(0), ly = get_local_id(1);
+    const int gxn = get_local_size(0), gyn = get_local_size(1);
+    const int tw = gxn * TL_W;
+    const int r0 = get_group_id(1) * tile_rows, c0 = get_group_id(0) * tw;
+    const long plane = get_global_id(2);
+    src += plane * rows * cols;
+    out += plane * out_rows * out_cols;
+    const int scols = tw + nx - 1;
+    const int pitch = TL_PITCH(scols);
+    const int sy0 = r0 + oy - ry0, sx0 = c0 + ox - rx0;
+    tl_filter_stage(stage, pitch, tile_rows + ny - 1, scols, src, rows, cols, sy0, sx0, mode,
+                    cval, ly * gxn + lx, gxn * gyn);
+    barrier(CLK_LOCAL_MEM_FENCE);
+
+    const int strips = pitch / TL_W;
+    const int fix_cval = mode == TL_BORDER_CONSTANT && (sx0 < 0 || sx0 + scols > cols);
+    for (int s = lx; s < strips; s += gxn) {
+        for (int r = ly; r < tile_rows; r += gyn) {
+            __local const real_t *p = stage + r * pitch + s * TL_W;
+            realv acc = wy[0] * TL_VLOAD_L(p);
+            for (int k = 1; k < ny; ++k)
+                acc += wy[k] * TL_VLOAD_L(p + k * pitch);
+            if (fix_cval) {
+                const intv x = sx0 + s * TL_W + TL_IOTA;
+                acc = TL_SELECT(acc, (realv)cval, TL_RMASK(x < 0 || x >= cols));
+            }
+            TL_VSTORE_L(acc, mid + r * pitch + s * TL_W);
+        }
+    }
+    barrier(CLK_LOCAL_MEM_FENCE);
+
+    const int c = c0 + lx * TL_W;
+    if (c >= out_cols)
+        return;
+    for (int r = ly; r < tile_rows && r0 + r < out_rows; r += gyn) {
+        __local const real_t *p = mid + r * pitch + lx * TL_W;
+        realv acc = wx[0] * TL_VLOAD_L(p);
+        for (int k = 1; k < nx; ++k)
+            acc += wx[k] * TL_VLOAD_L(p + k);
+        tl_filter_store(out + (long)(r0 + r) * out_cols + c, out_cols - c, acc);
+    }
+}
+
+// One pass along `axis` (0: rows, 1: columns) without local memory: out(r, c) =
+// sum_k w[k] in(r + oy - r0 + k, c + ox) (axis 0) or in(r + oy, c + ox - r0 + k) (axis 1).
+// One work-item per output pixel of plane get_global_id(2).
+__kernel void correlate1d_grid(__global real_t *out, const int out_rows, const int out_cols,
+                               __global const real_t *src, const int rows, const int cols,
+                               const int oy, const int ox, __global const real_t *w,
+                               const int r0, const int n, const int axis, const int mode,
+                               const real_t cval)
+{
+    const int c = get_global_id(0), r = get_global_id(1);
+    if (c >= out_cols || r >= out_rows)
+        return;
+    const long plane = get_global_id(2);
+    src += plane * rows * cols;
+    out += plane * out_rows * out_cols;
+    real_t acc = (real_t)0;
+    if (axis == 0) {
+        const int x = tl_border_index(c + ox, cols, mode);
+        for (int k = 0; k < n; ++k) {
+            const int y = tl_border_index(r + oy - r0 + k, rows, mode);
+            acc += w[k] * (x < 0 || y < 0 ? cval : src[(long)y * cols + x]);
+        }
+    } else {
+        const int y = tl_border_index(r + oy, rows, mode);
+        for (int k = 0; k < n; ++k) {
+            const int x = tl_border_index(c + ox - r0 + k, cols, mode);
+            acc += w[k] * (x < 0 || y < 0 ? cval : src[(long)y * cols + x]);
+        }
+    }
+    out[(long)r * out_cols + c] = acc;
+}
