@@ -15,6 +15,8 @@ MODULES = [
     "texlib.voronoi",
     "texlib.texture",
     "texlib.io",
+    "texlib.filters",
+    "texlib.resample",
 ]
 
 

@@ -13,7 +13,7 @@ device installed from PyPI) or any other OpenCL device.
 
 from __future__ import annotations
 
-from . import io
+from . import filters, io, resample
 from .errors import DeviceError, KernelBuildError, TexlibError
 from .field import (
     Field,
@@ -35,38 +35,53 @@ from .field import (
     stack,
     tan,
 )
+from .filters import Border, box, gaussian, laplacian, median, sharpen, sobel
 from .noise import fbm, perlin, ridged, turbulence, value_noise, white_noise
 from .patterns import bands, marble
+from .resample import mipmaps, planar_uv, resize_bilinear, sample_bilinear
 from .texture import texture
 from .voronoi import voronoi
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "Border",
     "DeviceError",
     "Field",
     "KernelBuildError",
     "TexlibError",
     "abs",
     "bands",
+    "box",
     "clamp",
     "coords",
     "cos",
     "exp",
     "fbm",
+    "filters",
     "floor",
     "fract",
+    "gaussian",
     "io",
+    "laplacian",
     "log",
     "marble",
     "maximum",
+    "median",
     "minimum",
+    "mipmaps",
     "mix",
     "perlin",
+    "planar_uv",
+    "resample",
+    "resize_bilinear",
     "ridged",
+    "sample_bilinear",
+    "sharpen",
     "show_source",
     "sin",
     "smoothstep",
+    "sobel",
     "sqrt",
     "stack",
     "tan",

@@ -5,13 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from . import codegen
-from ._validate import check_choice, check_real
+from ._validate import check_real
 from .field import Field, as_field, coords
+from .filters import border_mode
 
 __all__ = ["texture"]
-
-# scipy.ndimage's border names, mirroring TL_BORDER_* of kernels/common/border.cl
-_MODES = {"reflect": 0, "mirror": 1, "nearest": 2, "wrap": 3, "constant": 4}
 
 
 class Texture(Field):
@@ -30,7 +28,7 @@ class Texture(Field):
 
     def key(self):
         # the image's shape is compiled in (its sizes index the taps); its values are not
-        return ("texture", self.image.shape, _MODES[self.mode])
+        return ("texture", self.image.shape, int(self.mode))
 
     def params(self):
         return (self.cval,), ()
@@ -45,13 +43,13 @@ class Texture(Field):
         em.line(f"realv {out}[{channels}];")
         em.line(
             f"tl_texture_bilinear({em.buffers[0]}, {rows}, {cols}, {channels}, "
-            f"{_MODES[self.mode]}, (real_t){reals[0]}, {u}, {v}, {out});"
+            f"{int(self.mode)}, (real_t){reals[0]}, {u}, {v}, {out});"
         )
         return codegen.Val("real", tuple(f"{out}[{k}]" for k in range(channels)))
 
     def describe(self):
         rows, cols, channels = self.image.shape
-        return f"texture({rows}x{cols}x{channels}, mode={self.mode!r})"
+        return f"texture({rows}x{cols}x{channels}, mode={self.mode.name.lower()!r})"
 
 
 def texture(image, *, mode="wrap", cval=0.0, at=None):
@@ -69,7 +67,8 @@ def texture(image, *, mode="wrap", cval=0.0, at=None):
         ``(rows, cols)`` or ``(rows, cols, channels)`` with 1-4 channels; float (used as is)
         or uint8/uint16 (scaled to [0, 1]).
     mode : {"wrap", "reflect", "mirror", "nearest", "constant"}
-        Border mode outside the image, with scipy.ndimage's meanings (``wrap`` tiles).
+        Border mode outside the image, with scipy.ndimage's meanings (``wrap`` tiles; see
+        :mod:`texlib.filters` for the other libraries' names).
     cval : float
         The value outside the image for ``mode="constant"``.
     at : tuple of 2 fields or numbers, optional
@@ -109,7 +108,7 @@ def texture(image, *, mode="wrap", cval=0.0, at=None):
             raise TypeError(f"image must be a float, uint8 or uint16 array, got {array.dtype}")
         array = array.astype(np.float32) / np.iinfo(array.dtype).max
     array = np.ascontiguousarray(array, dtype=np.float32)
-    check_choice("mode", mode, tuple(_MODES))
+    mode = border_mode(mode)
     cval = check_real("cval", cval)
     if at is None:
         at = coords()

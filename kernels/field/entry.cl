@@ -13,12 +13,19 @@
 // field_points: one work-item per TL_W points of the coordinate arrays (length padded to a
 //   multiple of TL_W by the host).
 
+// Unaligned vector access through vector types whose alignment is lowered to the element's:
+// PoCL compiles vloadn/vstoren as element-by-element calls, whereas these become one
+// unaligned vector move (rows of a render start at any multiple of 4 bytes).
 #if TL_W == 1
 #define TL_VLOAD(p) (*(p))
 #define TL_VSTORE(v, p) (*(p) = (v))
+#define TL_VSTORE_PRIVATE(v, p) (*(p) = (v))
 #else
-#define TL_VLOAD(p) TL_CAT(vload, TL_W)(0, (p))
-#define TL_VSTORE(v, p) TL_CAT(vstore, TL_W)((v), 0, (p))
+typedef coordv __attribute__((aligned(sizeof(coord_t)))) _tl_coordv_u;
+typedef TL_V(TL_OUT_T) __attribute__((aligned(sizeof(TL_OUT_T)))) _tl_outv_u;
+#define TL_VLOAD(p) (*(__global const _tl_coordv_u *)(p))
+#define TL_VSTORE(v, p) (*(__global _tl_outv_u *)(p) = (v))
+#define TL_VSTORE_PRIVATE(v, p) (*(_tl_outv_u *)(p) = (v))
 #endif
 #define TL_OUT(v) TL_CONVERT(TL_OUT_T, v)
 
@@ -33,7 +40,7 @@ inline void _tl_store(__global tl_out_t *out, long first, int valid, realv *v)
 #endif
     for (int k = 0; k < TL_CHANNELS; ++k) {
         tl_out_t lanes[TL_W];
-        TL_VSTORE(TL_OUT(v[k]), lanes);
+        TL_VSTORE_PRIVATE(TL_OUT(v[k]), lanes);
         for (int i = 0; i < valid; ++i)
             out[(first + i) * TL_CHANNELS + k] = lanes[i];
     }
