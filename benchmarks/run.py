@@ -282,6 +282,8 @@ def markdown(result):
                     f"{ours / theirs:.2f} |"
                 )
         lines.append("")
+    for title, table in result.get("sections", {}).items():
+        lines += ["", f"### {title}", "", table.rstrip(), ""]
     study = result.get("voronoi")
     if study:
         lines += [
