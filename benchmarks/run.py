@@ -227,13 +227,74 @@ def run(args):
                     )
         rows.append(entry)
     latency = None if args.no_build_latency else build_latency()
+    wants_voronoi = not args.only or any("voronoi" in name for name in args.only)
     return {
         "size": args.size,
         "roof": msamples_per_s(n, roof),
         "rows": rows,
         "latency": latency,
         "machine": _machine(),
+        "voronoi": voronoi_study(shape, args.repeats) if wants_voronoi else None,
+        "sections": {} if args.only else other_sections(args.repeats),
     }
+
+
+def _ring2_needed(d, px, py, jitter):
+    """Fraction of points whose target distance d a site of ring 2 could beat (there the 3x3
+    block is not provably enough)."""
+    fx, fy = px - np.floor(px), py - np.floor(py)
+    m = np.minimum(np.minimum(fx, 1 - fx), np.minimum(fy, 1 - fy))
+    return float((d >= 1 + m + (1 - jitter) / 2).mean())
+
+
+def voronoi_study(shape, repeats):
+    """How often the exact search needs more than 3x3 cells, and how often a 3x3-only search
+    (what the peers do at jitter 1) is wrong, measured on texlib's own sites; and F1 speed
+    by jitter."""
+    g = np.random.default_rng(5)
+    px, py = g.uniform(0, 1000, 400000), g.uniform(0, 1000, 400000)
+    f1 = vref.voronoi(px, py, SEED, output="f1")
+    out = {}
+    for name in ("f1", "f2", "edge"):
+        exact = vref.voronoi(px, py, SEED, output=name)
+        only3 = vref.voronoi(px, py, SEED, output=name, window=1, check=False)
+        if name == "f1":
+            target = f1
+        elif name == "f2":
+            target = exact
+        else:
+            target = f1 + 2 * exact
+        out[name] = {
+            "ring2_rate": _ring2_needed(target, px, py, 1.0),
+            "mismatch_3x3": float((np.abs(exact - only3) > 1e-9).mean()),
+            "max_err_3x3": float(np.abs(exact - only3).max()),
+        }
+    n = shape[0] * shape[1]
+    out["speed"] = {
+        f"jitter {j:g}": msamples_per_s(
+            n, _time_render(tl.voronoi(scale=SCALE, seed=SEED, jitter=j), shape, "float32", repeats)
+        )
+        for j in (0.0, 0.45, 1.0)
+    }
+    return out
+
+
+def other_sections(repeats):
+    """The materialising families' benchmarks (benchmarks/bench_*.py), in the same run."""
+    sections = {}
+    for title, module in (
+        ("Filters and resampling", "bench_filters"),
+        ("Raster fills", "bench_raster"),
+    ):
+        try:
+            bench = __import__(module)
+        except ImportError as err:  # a peer library missing
+            print(f"skipping {module}: {err}")
+            continue
+        rows = bench.run(max(3, repeats))
+        sections[title] = bench.markdown(rows)
+        print(sections[title], flush=True)
+    return sections
 
 
 def _machine():

@@ -17,6 +17,7 @@ MODULES = [
     "texlib.io",
     "texlib.filters",
     "texlib.resample",
+    "texlib.raster",
 ]
 
 

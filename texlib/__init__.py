@@ -13,7 +13,7 @@ device installed from PyPI) or any other OpenCL device.
 
 from __future__ import annotations
 
-from . import filters, io, resample
+from . import filters, io, raster, resample
 from .errors import DeviceError, KernelBuildError, TexlibError
 from .field import (
     Field,
@@ -38,6 +38,7 @@ from .field import (
 from .filters import Border, box, gaussian, laplacian, median, sharpen, sobel
 from .noise import fbm, perlin, ridged, turbulence, value_noise, white_noise
 from .patterns import bands, marble
+from .raster import fill_polygon, fill_triangles, seed_fill
 from .resample import mipmaps, planar_uv, resize_bilinear, sample_bilinear
 from .texture import texture
 from .voronoi import voronoi
@@ -58,6 +59,8 @@ __all__ = [
     "cos",
     "exp",
     "fbm",
+    "fill_polygon",
+    "fill_triangles",
     "filters",
     "floor",
     "fract",
@@ -73,10 +76,12 @@ __all__ = [
     "mix",
     "perlin",
     "planar_uv",
+    "raster",
     "resample",
     "resize_bilinear",
     "ridged",
     "sample_bilinear",
+    "seed_fill",
     "sharpen",
     "show_source",
     "sin",
