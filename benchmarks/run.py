@@ -143,8 +143,10 @@ def workloads():
     ]
 
 
-def _time_render(field, shape, mode, repeats):
-    return median_time(lambda: field.render(shape, precision=mode), repeats=repeats, warmup=1)
+def _time_render(field, shape, mode, repeats, out=None):
+    return median_time(
+        lambda: field.render(shape, precision=mode, out=out), repeats=repeats, warmup=1
+    )
 
 
 def _errors(workload, size, mode, tile):
@@ -199,9 +201,13 @@ def run(args):
         entry = {"workload": w.name, "modes": {}, "peers": {}}
         for mode in MODES:
             seconds = _time_render(w.field, shape, mode, args.repeats)
+            # into a reused out= array: no allocation or first-touch page faults
+            reused = np.empty(shape, np.float32)
+            seconds_out = _time_render(w.field, shape, mode, args.repeats, out=reused)
             max_err, rms_err = _errors(w, args.size, mode, min(args.tile, args.size))
             entry["modes"][mode] = {
                 "msps": msamples_per_s(n, seconds),
+                "msps_out": msamples_per_s(n, seconds_out),
                 "max_err": max_err,
                 "rms_err": rms_err,
             }
@@ -319,19 +325,22 @@ def markdown(result):
         f"Measured on {result['machine']}; {size}x{size} float32 renders end to end into a new "
         "NumPy array (median), error vs the float64 reference on a 512x512 tile of the grid.",
         "",
-        "| workload | mode | Msamples/s | max error | RMS error |",
-        "|---|---|---:|---:|---:|",
+        "| workload | mode | Msamples/s (new array) | Msamples/s (into out=) | max error "
+        "| RMS error |",
+        "|---|---|---:|---:|---:|---:|",
     ]
     for row in result["rows"]:
         for mode, m in row["modes"].items():
             lines.append(
-                f"| {row['workload']} | {mode} | {m['msps']:.0f} | "
+                f"| {row['workload']} | {mode} | {m['msps']:.0f} | {m['msps_out']:.0f} | "
                 f"{m['max_err']:.1e} | {m['rms_err']:.1e} |"
             )
     lines += ["", f"Write-only roof (a constant field): {result['roof']:.0f} Msamples/s.", ""]
     peer_rows = [r for r in result["rows"] if r["peers"]]
     if peer_rows:
         lines += [
+            "Peers in the same run (each returns a new array, like texlib's first column):",
+            "",
             "| workload | texlib float32 | peer | peer Msamples/s | texlib / peer |",
             "|---|---:|---|---:|---:|",
         ]

@@ -347,3 +347,15 @@ def test_threads_can_render_concurrently():
         got = list(pool.map(lambda f: f.render((64, 64)), fields * 3))
     for k, img in enumerate(got):
         assert_array_equal(img, want[k % 8])
+
+
+def test_render_into_out():
+    field = tl.marble(seed=2)
+    want = field.render((20, 30))
+    out = np.full((20, 30), np.nan, np.float32)
+    assert field.render((20, 30), out=out) is out
+    assert_array_equal(out, want)
+    view = np.zeros((20, 60), np.float32)[:, ::2]
+    for bad in (np.zeros((20, 31), np.float32), np.zeros((20, 30)), view, [[0.0] * 30] * 20):
+        with pytest.raises(ValueError, match="out"):
+            field.render((20, 30), out=bad)

@@ -146,7 +146,9 @@ class Field:
 
     # -- evaluation ----------------------------------------------------------------------------
 
-    def render(self, shape, *, region=None, dtype=np.float32, ctx=None, precision="float32"):
+    def render(
+        self, shape, *, region=None, dtype=np.float32, ctx=None, precision="float32", out=None
+    ):
         """Evaluate the field on a pixel grid.
 
         Parameters
@@ -168,6 +170,10 @@ class Field:
             on the compiler's whim); ``"fast"``: ``-cl-fast-relaxed-math``, native functions
             and float coordinates (no huge-coordinate guarantee); ``"float64"``: everything
             in double (devices with fp64).
+        out : numpy.ndarray, optional
+            A C-contiguous array of the result's shape and ``dtype`` to write into (and
+            return) instead of a new one: repeated renders then skip allocating and
+            first-touching fresh memory.
 
         Returns
         -------
@@ -179,7 +185,20 @@ class Field:
         queue, gen = self._compile(ctx, precision, dtype)
         gx, gy = axis_grid(x0, x1, cols), axis_grid(y0, y1, rows)
         out_shape = (rows, cols) if gen.channels == 1 else (rows, cols, gen.channels)
-        out = aligned_empty(out_shape, gen.out_dtype)
+        if out is None:
+            out = aligned_empty(out_shape, gen.out_dtype)
+        elif not (
+            isinstance(out, np.ndarray)
+            and out.shape == out_shape
+            and out.dtype == gen.out_dtype
+            and out.flags.c_contiguous
+            and out.flags.writeable
+        ):
+            raise ValueError(
+                f"out must be a writeable C-contiguous {gen.out_dtype} array of shape "
+                f"{out_shape}, got {getattr(out, 'dtype', type(out).__name__)} "
+                f"{getattr(out, 'shape', '')}"
+            )
         coord = gen.coord_dtype.type
         kernels = codegen.kernels_for(queue.context, gen)
         with OutputBuffer(queue, out) as buf:

@@ -126,49 +126,6 @@ def _in_buffer(context, array):
     )
 
 
-def _aligned_zeros(shape, dtype=np.float32, align=128):
-    """A zero array whose data starts on an ``align``-byte boundary. It comes from
-    ``np.zeros`` (calloc), so pages a kernel never touches are never faulted in."""
-    dtype = np.dtype(dtype)
-    nbytes = int(np.prod(shape)) * dtype.itemsize
-    raw = np.zeros(nbytes + align, np.uint8)
-    start = -raw.ctypes.data % align
-    return raw[start : start + nbytes].view(dtype).reshape(shape)
-
-
-class _CanvasBuffer:
-    """A read-write device view of the C-contiguous array ``canvas`` whose current contents
-    the kernels update: zero-copy on host-unified devices, copied there and back elsewhere."""
-
-    def __init__(self, queue, canvas):
-        self.queue, self.canvas = queue, canvas
-        mf = cl.mem_flags
-        self.zero_copy = context_facts(queue.context).host_unified_memory
-        flags = mf.READ_WRITE | (mf.USE_HOST_PTR if self.zero_copy else mf.COPY_HOST_PTR)
-        self.buffer = cl.Buffer(queue.context, flags, hostbuf=canvas)
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, exc_type, exc, tb):
-        if exc_type is None:
-            if self.zero_copy:
-                mapped, _ = cl.enqueue_map_buffer(
-                    self.queue,
-                    self.buffer,
-                    cl.map_flags.READ,
-                    0,
-                    self.canvas.shape,
-                    self.canvas.dtype,
-                    is_blocking=True,
-                )
-                mapped.base.release(self.queue)
-            else:
-                cl.enqueue_copy(self.queue, self.canvas, self.buffer)
-        self.buffer.release()
-        return False
-
-
 # ---------------------------------------------------------------------------------------------
 # Argument checks
 
@@ -469,7 +426,7 @@ def _paint_binary(queue, canvas, contours, rows, cols, evenodd, values):
     e_buf = _in_buffer(context, edges[plan.order].astype(_real_dtype(facts)))
     d_buf = _in_buffer(context, dirs[plan.order])
     v_buf = _in_buffer(context, values.astype(np.float32))
-    with _context_lock(context), _CanvasBuffer(queue, canvas) as cv:
+    with _context_lock(context), OutputBuffer(queue, canvas, keep_contents=True) as cv:
         act = _scratch(context, "act", 4 * plan.slots)
         key = _scratch(context, "key", 4 * plan.slots)
         launch(
@@ -499,7 +456,7 @@ def _cover(queue, contours, rows, cols, evenodd, value):
     context = queue.context
     facts = context_facts(context)
     rdt = _real_dtype(facts)
-    canvas = _aligned_zeros((rows, cols))
+    canvas = aligned_empty((rows, cols), np.float32, zeroed=True)
     pieces, dirs, r0, r1 = _cover_table(contours, rows, cols)
     if len(pieces) == 0:
         return canvas
@@ -511,7 +468,7 @@ def _cover(queue, contours, rows, cols, evenodd, value):
     p_buf = _in_buffer(context, pieces[plan.order].astype(rdt))
     d_buf = _in_buffer(context, dirs[plan.order])
     rsz = rdt.itemsize
-    with _context_lock(context), _CanvasBuffer(queue, canvas) as cv:
+    with _context_lock(context), OutputBuffer(queue, canvas, keep_contents=True) as cv:
         scratch = [
             _scratch(context, name, size * plan.slots)
             for name, size in (
@@ -644,7 +601,7 @@ def fill_polygon(
     evenodd = rule == "evenodd"
     if not antialias:
         if out is None:
-            canvas = _aligned_zeros(result_shape)
+            canvas = aligned_empty(result_shape, np.float32, zeroed=True)
         else:
             canvas = out if out.flags.c_contiguous else np.ascontiguousarray(out)
         _paint_binary(queue, canvas, contours, rows, cols, evenodd, values)
@@ -752,7 +709,7 @@ def fill_triangles(shape, vertices, triangles, values, *, out=None, ctx=None):
     out = _check_out(out, result_shape)
     queue = get_queue(ctx)
     if out is None:
-        canvas = _aligned_zeros(result_shape)
+        canvas = aligned_empty(result_shape, np.float32, zeroed=True)
     else:
         canvas = out if out.flags.c_contiguous else np.ascontiguousarray(out)
     tri = tri.astype(np.int64)
@@ -787,7 +744,7 @@ def _paint_triangles(queue, canvas, xy, tri, index, r0, r1, vals, channels):
         _in_buffer(context, index[plan.order].astype(np.int32)),
         _in_buffer(context, val4),
     ]
-    with _context_lock(context), _CanvasBuffer(queue, canvas) as cv:
+    with _context_lock(context), OutputBuffer(queue, canvas, keep_contents=True) as cv:
         act = _scratch(context, "act", 4 * plan.slots)
         key = _scratch(context, "key", 4 * plan.slots)
         launch(
