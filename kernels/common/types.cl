@@ -8,8 +8,8 @@
 //   TL_COORD_DOUBLE  1: coordinates and lattice positions are double (fp64 devices), so a
 //                    lattice position of 1e9 keeps its fraction (DESIGN decision 3); 0: float
 //   TL_FAST          1: native_* transcendental functions (precision="fast")
-// Names: realv/real_t are field values, coordv/coord_t coordinates, uintv hashes; *maskv are
-// the integer vectors that comparisons of those types yield (what select() wants).
+// Names: realv/real_t are field values, coordv/coord_t coordinates, uintv hashes; rmaskv is
+// the integer vector that comparisons of realv yield (what a vector ?: condition wants).
 
 #if TL_REAL_DOUBLE || TL_COORD_DOUBLE
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
@@ -69,15 +69,11 @@ typedef intv rmaskv;
 #if TL_COORD_DOUBLE
 typedef double coord_t;
 typedef TL_V(double) coordv;
-typedef TL_V(long) cmaskv;
 #define TL_COORD(x) TL_CONVERT(double, x)
-#define TL_CMASK(m) TL_CONVERT(long, m)
 #else
 typedef float coord_t;
 typedef floatv coordv;
-typedef intv cmaskv;
 #define TL_COORD(x) TL_CONVERT(float, x)
-#define TL_CMASK(m) (m)
 #endif
 
 // select(a, b, m): b where m is set (the mask's MSB for vectors, non-zero for scalars).

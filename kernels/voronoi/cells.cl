@@ -99,11 +99,6 @@ inline uintv _tl_vor_term(uintv c, int a, coord_t period, uint prime)
     return (c + (uint)a) * prime;
 }
 
-inline uintv _tl_vor_wrap_cell(uintv c, int a, coord_t period)
-{
-    return _tl_vor_term(c, a, period, 1u);
-}
-
 typedef struct {
     uintv cx, cy;  // the point's cell (wrapped when tiled)
     realv fx, fy;  // its fraction
@@ -288,9 +283,8 @@ TL_INLINE realv tl_voronoi2(coordv px, coordv py, uint seed, coord_t period, rea
     if (output == TL_VORONOI_CELL_VALUE)
         return tl_hash_unit(tl_hash_mixv(best.h1 ^ 0x5BD1E995u));
     if (output == TL_VORONOI_CELL_ID) {
-        uintv ci = _tl_vor_wrap_cell(q.cx, 0, period), cj = _tl_vor_wrap_cell(q.cy, 0, period);
-        ci += TL_AS(uint, best.a1);
-        cj += TL_AS(uint, best.b1);
+        // the point's cell is already wrapped when tiled; its neighbour may step outside
+        uintv ci = q.cx + TL_AS(uint, best.a1), cj = q.cy + TL_AS(uint, best.b1);
         if (period > (coord_t)0) {
             int per = (int)period;
             intv wi = TL_AS(int, ci) % per, wj = TL_AS(int, cj) % per;
