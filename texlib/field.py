@@ -380,28 +380,28 @@ class Const(Field):
         return repr(self.value)
 
 
-# name: (arity, C template, result kind: "exact" keeps coordinate precision, "real" does not)
+# name: (C template, result kind: "exact" keeps coordinate precision, "real" does not)
 _OPS = {
-    "add": (2, "({0} + {1})", "exact"),
-    "sub": (2, "({0} - {1})", "exact"),
-    "mul": (2, "({0} * {1})", "exact"),
-    "div": (2, "({0} / {1})", "exact"),
-    "neg": (1, "(-{0})", "exact"),
-    "abs": (1, "fabs({0})", "exact"),
-    "floor": (1, "floor({0})", "exact"),
-    "fract": (1, "({0} - floor({0}))", "exact"),
-    "minimum": (2, "fmin({0}, {1})", "exact"),
-    "maximum": (2, "fmax({0}, {1})", "exact"),
-    "clamp": (3, "fmin(fmax({0}, {1}), {2})", "exact"),
-    "pow": (2, "pow({0}, {1})", "real"),
-    "sin": (1, "TL_SIN({0})", "real"),
-    "cos": (1, "TL_COS({0})", "real"),
-    "tan": (1, "TL_TAN({0})", "real"),
-    "sqrt": (1, "TL_SQRT({0})", "real"),
-    "exp": (1, "TL_EXP({0})", "real"),
-    "log": (1, "TL_LOG({0})", "real"),
-    "mix": (3, "({0} + ({1} - {0}) * {2})", "real"),
-    "smoothstep": (3, "tl_smoothstep({0}, {1}, {2})", "real"),
+    "add": ("({0} + {1})", "exact"),
+    "sub": ("({0} - {1})", "exact"),
+    "mul": ("({0} * {1})", "exact"),
+    "div": ("({0} / {1})", "exact"),
+    "neg": ("(-{0})", "exact"),
+    "abs": ("fabs({0})", "exact"),
+    "floor": ("floor({0})", "exact"),
+    "fract": ("({0} - floor({0}))", "exact"),
+    "minimum": ("fmin({0}, {1})", "exact"),
+    "maximum": ("fmax({0}, {1})", "exact"),
+    "clamp": ("fmin(fmax({0}, {1}), {2})", "exact"),
+    "pow": ("pow({0}, {1})", "real"),
+    "sin": ("TL_SIN({0})", "real"),
+    "cos": ("TL_COS({0})", "real"),
+    "tan": ("TL_TAN({0})", "real"),
+    "sqrt": ("TL_SQRT({0})", "real"),
+    "exp": ("TL_EXP({0})", "real"),
+    "log": ("TL_LOG({0})", "real"),
+    "mix": ("({0} + ({1} - {0}) * {2})", "real"),
+    "smoothstep": ("tl_smoothstep({0}, {1}, {2})", "real"),
 }
 _SYMBOLS = {"add": "+", "sub": "-", "mul": "*", "div": "/", "pow": "**"}
 
@@ -430,7 +430,7 @@ class Op(Field):
         return ("op", self.op)
 
     def emit(self, em, args, reals, uints):
-        _, template, mode = _OPS[self.op]
+        template, mode = _OPS[self.op]
         kind = em.promote(*(a.kind for a in args)) if mode == "exact" else "real"
         exprs = []
         for k in range(self.channels):
