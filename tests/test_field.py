@@ -359,3 +359,10 @@ def test_render_into_out():
     for bad in (np.zeros((20, 31), np.float32), np.zeros((20, 30)), view, [[0.0] * 30] * 20):
         with pytest.raises(ValueError, match="out"):
             field.render((20, 30), out=bad)
+
+
+def test_fast_mode_keeps_huge_coordinates_exact():
+    region = (1e8, 1e8, 1e8 + 1, 1e8 + 1)
+    got = tl.perlin(scale=10, seed=3).render((32, 32), region=region, precision="fast")
+    want = ref.render_perlin((32, 32), scale=10, seed=3, region=region)
+    assert_allclose(got, want, rtol=0, atol=1e-5)

@@ -172,7 +172,7 @@ def generate(root, facts, precision, out_dtype):
             _generated.move_to_end(key)
             return hit
     real_double = precision == "float64"
-    coord_double = facts.fp64 and precision != "fast"
+    coord_double = facts.fp64
     width = facts.vector_width_double if real_double else facts.vector_width
     em = Emitter()
     values = {}

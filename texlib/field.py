@@ -167,9 +167,10 @@ class Field:
         precision : {"float32", "fast", "float64"}
             ``"float32"``: float arithmetic without relaxed math or contraction, coordinates
             and lattice positions in double where the device has fp64 (results do not depend
-            on the compiler's whim); ``"fast"``: ``-cl-fast-relaxed-math``, native functions
-            and float coordinates (no huge-coordinate guarantee); ``"float64"``: everything
-            in double (devices with fp64).
+            on the compiler's whim); ``"fast"``: ``-cl-fast-relaxed-math`` and native
+            transcendental functions (errors of order 1e-6 through sin/exp, coordinates still
+            in double, so huge coordinates stay exact); ``"float64"``: everything in double
+            (devices with fp64).
         out : numpy.ndarray, optional
             A C-contiguous array of the result's shape and ``dtype`` to write into (and
             return) instead of a new one: repeated renders then skip allocating and
