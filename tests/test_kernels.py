@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pyopencl as cl
 import pytest
 
@@ -145,3 +146,41 @@ def test_pyopencl_ctx_is_honoured_first():
         PYOPENCL_CTX="7:7",
     )
     assert "DeviceError" in bad.stdout and "PYOPENCL_CTX" in bad.stdout
+
+
+@pytest.mark.parametrize("width", [1, 4, 8])
+def test_gpu_style_code_paths(monkeypatch, width):
+    # what a GPU gets: scalar or narrow vectors, no zero-copy outputs, driver-chosen groups
+    from reference import noise as ref
+
+    import texlib._buffers as buffers
+    import texlib.field as field_module
+
+    shape = (19, 37)  # odd sizes exercise the tails
+    rgb = tl.stack(tl.voronoi(scale=5, output="cell_value"), tl.value_noise(scale=4), 0.5)
+    rgb_want = rgb.render(shape)
+    facts = _device.context_facts(_device.default_context())
+    forced = facts.__class__(
+        **{
+            **facts.__dict__,
+            "vector_width": width,
+            "vector_width_double": min(width, 4),
+            "host_unified_memory": False,
+            "grid_local_size": None,
+            "points_local_size": None,
+        }
+    )
+    monkeypatch.setattr(field_module, "context_facts", lambda ctx: forced)
+    monkeypatch.setattr(buffers, "context_facts", lambda ctx: forced)
+    got = tl.fbm(tl.perlin(scale=6, seed=2), octaves=3).render(shape)
+    want = ref.render_fractal(
+        "fbm", "perlin", shape, scale=6.0, seed=2, octaves=3, lacunarity=2.0, gain=0.5
+    )
+    assert abs(got - want).max() < 1e-6
+    assert abs(rgb.render(shape) - rgb_want).max() < 1e-6  # the same as the PoCL layout
+    xs = np.linspace(-3, 3, 29)
+    assert (
+        abs(tl.perlin(scale=2, seed=4).sample(xs, xs) - ref.perlin2(2 * xs, 2 * xs, 4)).max() < 1e-6
+    )
+    f64 = tl.perlin(scale=6, seed=2).render(shape, precision="float64", dtype=np.float64)
+    assert abs(f64 - ref.render_perlin(shape, scale=6.0, seed=2)).max() < 1e-12
