@@ -188,14 +188,19 @@ inline void _tl_vor_block3(const _tl_vor_point *q, _tl_vor_best *best, int metri
     }
 }
 
-// Visit every cell of ring r (r = 0: the point's own cell).
+// for each cell (a, b) of ring r (max(|a|, |b|) = r; r = 0: the point's own cell): the top
+// and bottom rows whole, the rows between only at a = -r and a = r.
+#define _TL_VOR_FOR_RING(r, a, b)                                                              \
+    for (int b = -(r); b <= (r); ++b)                                                          \
+        for (int a = -(r), _step = (b == -(r) || b == (r) || (r) == 0) ? 1 : 2 * (r);           \
+             a <= (r); a += _step)
+
+// Visit every cell of ring r.
 inline void _tl_vor_ring(const _tl_vor_point *q, _tl_vor_best *best, int r, int metric,
                          real_t e)
 {
-    for (int b = -r; b <= r; ++b) {
-        int step = (b == -r || b == r) ? 1 : 2 * r;
-        for (int a = -r; a <= r; a += (r == 0 ? 1 : step))
-            _tl_vor_visit(q, best, a, b, metric, e);
+    _TL_VOR_FOR_RING(r, a, b) {
+        _tl_vor_visit(q, best, a, b, metric, e);
     }
 }
 
@@ -204,18 +209,15 @@ inline void _tl_vor_ring(const _tl_vor_point *q, _tl_vor_best *best, int r, int 
 inline void _tl_vor_edge_ring(const _tl_vor_point *q, const _tl_vor_best *best, int r,
                               realv *edge)
 {
-    for (int b = -r; b <= r; ++b) {
-        int step = (b == -r || b == r) ? 1 : 2 * r;
-        for (int a = -r; a <= r; a += (r == 0 ? 1 : step)) {
-            realv sx, sy;
-            uintv h;
-            _tl_vor_site(q, a, b, &sx, &sy, &h);
-            rmaskv other = TL_RMASK((intv)(64 * b + a) != best->t1);
-            realv dx = sx - q->fx, dy = sy - q->fy;
-            realv ex = sx - best->s1x, ey = sy - best->s1y;
-            realv bis = (dx * dx + dy * dy - best->k1) / ((real_t)2 * sqrt(ex * ex + ey * ey));
-            *edge = TL_SELECT(*edge, bis, other && bis < *edge);
-        }
+    _TL_VOR_FOR_RING(r, a, b) {
+        realv sx, sy;
+        uintv h;
+        _tl_vor_site(q, a, b, &sx, &sy, &h);
+        rmaskv other = TL_RMASK((intv)(64 * b + a) != best->t1);
+        realv dx = sx - q->fx, dy = sy - q->fy;
+        realv ex = sx - best->s1x, ey = sy - best->s1y;
+        realv bis = (dx * dx + dy * dy - best->k1) / ((real_t)2 * sqrt(ex * ex + ey * ey));
+        *edge = TL_SELECT(*edge, bis, other && bis < *edge);
     }
 }
 
@@ -223,16 +225,13 @@ inline void _tl_vor_edge_ring(const _tl_vor_point *q, const _tl_vor_best *best, 
 inline void _tl_vor_smooth_ring(const _tl_vor_point *q, int r, int metric, real_t e,
                                 real_t smoothness, realv d1, realv cut, realv *sum)
 {
-    for (int b = -r; b <= r; ++b) {
-        int step = (b == -r || b == r) ? 1 : 2 * r;
-        for (int a = -r; a <= r; a += (r == 0 ? 1 : step)) {
-            realv sx, sy;
-            uintv h;
-            _tl_vor_site(q, a, b, &sx, &sy, &h);
-            realv dk = _tl_vor_dist_of(_tl_vor_key(sx - q->fx, sy - q->fy, metric, e), metric, e);
-            realv term = TL_EXP(-(dk - d1) / smoothness);
-            *sum += TL_SELECT((realv)((real_t)0), term, dk < cut);
-        }
+    _TL_VOR_FOR_RING(r, a, b) {
+        realv sx, sy;
+        uintv h;
+        _tl_vor_site(q, a, b, &sx, &sy, &h);
+        realv dk = _tl_vor_dist_of(_tl_vor_key(sx - q->fx, sy - q->fy, metric, e), metric, e);
+        realv term = TL_EXP(-(dk - d1) / smoothness);
+        *sum += TL_SELECT((realv)((real_t)0), term, dk < cut);
     }
 }
 
