@@ -17,7 +17,7 @@
 // Tiled positions are first reduced to (-P, P) by an exact p - P trunc(p / P) (|p| < 2^53),
 // then the cells are wrapped in integer arithmetic.
 
-#include "common/types.cl"
+#include "common/hash.cl"
 
 #if TL_REAL_DOUBLE
 #define _TL_IMASK(m) TL_CONVERT(int, m)
@@ -109,4 +109,28 @@ inline void tl_lattice4h(coordv p, coord_t period, uint prime, uintv *hm, uintv 
         *h1 = *h0 + prime;
         *h2 = *h1 + prime;
     }
+}
+
+// The corner hash terms of a 2D (3D) lattice position and its fractions, mix(seed) folded
+// into the last axis' terms, so a corner's hash2 (hash3) is mix(hx ^ hy (^ hz)) (spec 2).
+inline void tl_corner_terms2(coordv px, coordv py, uint seed, coord_t period, uintv *hx0,
+                             uintv *hx1, uintv *hy0, uintv *hy1, realv *fx, realv *fy)
+{
+    tl_lattice2h(px, period, TL_PX, hx0, hx1, fx);
+    tl_lattice2h(py, period, TL_PY, hy0, hy1, fy);
+    uint s = tl_hash_mix1(seed);
+    *hy0 ^= s;
+    *hy1 ^= s;
+}
+
+inline void tl_corner_terms3(coordv px, coordv py, coordv pz, uint seed, coord_t period,
+                             uintv *hx0, uintv *hx1, uintv *hy0, uintv *hy1, uintv *hz0,
+                             uintv *hz1, realv *fx, realv *fy, realv *fz)
+{
+    tl_lattice2h(px, period, TL_PX, hx0, hx1, fx);
+    tl_lattice2h(py, period, TL_PY, hy0, hy1, fy);
+    tl_lattice2h(pz, period, TL_PZ, hz0, hz1, fz);
+    uint s = tl_hash_mix1(seed);
+    *hz0 ^= s;
+    *hz1 ^= s;
 }

@@ -54,11 +54,7 @@ TL_INLINE realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1;
     realv fx, fy;
-    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
-    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
-    uint s = tl_hash_mix1(seed);
-    hy0 ^= s;
-    hy1 ^= s;
+    tl_corner_terms2(px, py, seed, period, &hx0, &hx1, &hy0, &hy1, &fx, &fy);
     realv gx = fx - (real_t)1, gy = fy - (real_t)1;
     realv d00 = _tl_grad2(tl_hash_mixv(hx0 ^ hy0), fx, fy);
     realv d10 = _tl_grad2(tl_hash_mixv(hx1 ^ hy0), gx, fy);
@@ -72,12 +68,8 @@ TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t p
 {
     uintv hx0, hx1, hy0, hy1, hz0, hz1;
     realv fx, fy, fz;
-    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
-    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
-    tl_lattice2h(pz, period, TL_PZ, &hz0, &hz1, &fz);
-    uint s = tl_hash_mix1(seed);
-    hz0 ^= s;
-    hz1 ^= s;
+    tl_corner_terms3(px, py, pz, seed, period, &hx0, &hx1, &hy0, &hy1, &hz0, &hz1, &fx, &fy,
+                     &fz);
     realv gx = fx - (real_t)1, gy = fy - (real_t)1, gz = fz - (real_t)1;
     realv u = tl_fade5(fx), v = tl_fade5(fy);
     realv lo = tl_lerp(tl_lerp(_tl_grad3(tl_hash_mixv(hx0 ^ hy0 ^ hz0), fx, fy, fz),

@@ -38,11 +38,7 @@ TL_INLINE realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period
 {
     uintv hx0, hx1, hy0, hy1;
     realv fx, fy;
-    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
-    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
-    uint s = tl_hash_mix1(seed);
-    hy0 ^= s;
-    hy1 ^= s;
+    tl_corner_terms2(px, py, seed, period, &hx0, &hx1, &hy0, &hy1, &fx, &fy);
     realv a = tl_lerp(tl_hash_signed(tl_hash_mixv(hx0 ^ hy0)),
                       tl_hash_signed(tl_hash_mixv(hx1 ^ hy0)), fx);
     realv b = tl_lerp(tl_hash_signed(tl_hash_mixv(hx0 ^ hy1)),
@@ -70,12 +66,8 @@ TL_INLINE realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coo
 {
     uintv hx0, hx1, hy0, hy1, hz0, hz1;
     realv fx, fy, fz;
-    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
-    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
-    tl_lattice2h(pz, period, TL_PZ, &hz0, &hz1, &fz);
-    uint s = tl_hash_mix1(seed);
-    hz0 ^= s;
-    hz1 ^= s;
+    tl_corner_terms3(px, py, pz, seed, period, &hx0, &hx1, &hy0, &hy1, &hz0, &hz1, &fx, &fy,
+                     &fz);
 #define _TL_V3(hx, hy, hz) tl_hash_signed(tl_hash_mixv((hx) ^ (hy) ^ (hz)))
     realv lo = tl_lerp(tl_lerp(_TL_V3(hx0, hy0, hz0), _TL_V3(hx1, hy0, hz0), fx),
                        tl_lerp(_TL_V3(hx0, hy1, hz0), _TL_V3(hx1, hy1, hz0), fx), fy);

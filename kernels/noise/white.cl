@@ -9,17 +9,15 @@ TL_INLINE realv tl_white2(coordv px, coordv py, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1;
     realv fx, fy;
-    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
-    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
-    return tl_hash_unit(tl_hash_mixv(hx0 ^ hy0 ^ tl_hash_mix1(seed)));
+    tl_corner_terms2(px, py, seed, period, &hx0, &hx1, &hy0, &hy1, &fx, &fy);
+    return tl_hash_unit(tl_hash_mixv(hx0 ^ hy0));
 }
 
 TL_INLINE realv tl_white3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1, hz0, hz1;
     realv fx, fy, fz;
-    tl_lattice2h(px, period, TL_PX, &hx0, &hx1, &fx);
-    tl_lattice2h(py, period, TL_PY, &hy0, &hy1, &fy);
-    tl_lattice2h(pz, period, TL_PZ, &hz0, &hz1, &fz);
-    return tl_hash_unit(tl_hash_mixv(hx0 ^ hy0 ^ hz0 ^ tl_hash_mix1(seed)));
+    tl_corner_terms3(px, py, pz, seed, period, &hx0, &hx1, &hy0, &hy1, &hz0, &hz1, &fx, &fy,
+                     &fz);
+    return tl_hash_unit(tl_hash_mixv(hx0 ^ hy0 ^ hz0));
 }
