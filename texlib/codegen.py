@@ -150,7 +150,7 @@ def _structure(order):
     return tuple((node.key(), tuple(index[id(c)] for c in node.inputs)) for node in order)
 
 
-def generate(root, facts, precision, out_dtype):
+def generate(root, facts, precision, out_dtype, *, order=None):
     """Return the :class:`Generated` program for ``root`` on a device with ``facts``.
 
     Parameters
@@ -163,8 +163,10 @@ def generate(root, facts, precision, out_dtype):
         Arithmetic mode (see ``Field.render``).
     out_dtype : numpy.dtype
         float32 or float64 (the latter only on fp64 devices).
+    order : list of Field, optional
+        ``topo_order(root)`` if the caller already has it.
     """
-    order = topo_order(root)
+    order = topo_order(root) if order is None else order
     key = (_structure(order), facts, precision, np.dtype(out_dtype).str)
     with _lock:
         hit = _generated.get(key)

@@ -183,7 +183,7 @@ class Field:
         """
         rows, cols = check_shape("shape", shape, max_side=_MAX_SIDE)
         x0, y0, x1, y1 = check_region(region)
-        queue, gen = self._compile(ctx, precision, dtype)
+        queue, gen, order = self._compile(ctx, precision, dtype)
         gx, gy = axis_grid(x0, x1, cols), axis_grid(y0, y1, rows)
         out_shape = (rows, cols) if gen.channels == 1 else (rows, cols, gen.channels)
         if out is None:
@@ -203,7 +203,6 @@ class Field:
         coord = gen.coord_dtype.type
         kernels = codegen.kernels_for(queue.context, gen)
         with OutputBuffer(queue, out) as buf:
-            reals, uints = self._param_buffers(queue.context, gen)
             launch(
                 queue,
                 kernels.grid,
@@ -217,9 +216,7 @@ class Field:
                 coord(gy.origin),
                 coord(gx.pitch),
                 coord(gy.pitch),
-                reals,
-                uints,
-                *self._image_buffers(queue.context),
+                *_graph_arguments(queue.context, gen, order),
                 local_size=gen.facts.grid_local_size,
             )
         return out
@@ -242,7 +239,7 @@ class Field:
         """
         xs, ys = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(y, np.float64))
         shape = xs.shape
-        queue, gen = self._compile(ctx, precision, np.float32)
+        queue, gen, order = self._compile(ctx, precision, np.float32)
         n = xs.size
         padded = max(-(-n // gen.width) * gen.width, gen.width)
         if padded >= 2**31:
@@ -259,7 +256,6 @@ class Field:
             xb, yb = (
                 cl.Buffer(queue.context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=c) for c in coords
             )
-            reals, uints = self._param_buffers(queue.context, gen)
             launch(
                 queue,
                 kernels.points,
@@ -268,9 +264,7 @@ class Field:
                 np.int32(padded),
                 xb,
                 yb,
-                reals,
-                uints,
-                *self._image_buffers(queue.context),
+                *_graph_arguments(queue.context, gen, order),
                 local_size=gen.facts.points_local_size,
             )
         result = out[:n].reshape(shape + ((gen.channels,) if gen.channels > 1 else ()))
@@ -293,27 +287,8 @@ class Field:
                 f"precision='float64' and dtype=float64 need a device with fp64; "
                 f"{facts.name!r} has none (use precision='float32', dtype=float32)"
             )
-        return queue, codegen.generate(self, facts, precision, dtype)
-
-    def _param_buffers(self, context, gen):
-        reals, uints = collect_params(self)
-        mf = cl.mem_flags
-        r = np.zeros(max(len(reals), 1), gen.coord_dtype)
-        r[: len(reals)] = reals
-        u = np.zeros(max(len(uints), 1), np.uint32)
-        u[: len(uints)] = uints
-        return (
-            cl.Buffer(context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=r),
-            cl.Buffer(context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=u),
-        )
-
-    def _image_buffers(self, context):
-        mf = cl.mem_flags
-        return [
-            cl.Buffer(context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=image)
-            for node in codegen.topo_order(self)
-            for image in node.buffers()
-        ]
+        order = codegen.topo_order(self)
+        return queue, codegen.generate(self, facts, precision, dtype, order=order), order
 
     def __repr__(self):
         return f"<texlib.Field {self.describe()}>"
@@ -324,14 +299,24 @@ class Field:
         return f"{type(self).__name__.lower()}({args})"
 
 
-def collect_params(root):
-    """Return the graph's numbers ``(reals, uints)`` in the order codegen numbers them."""
+def _graph_arguments(context, gen, order):
+    """The kernel arguments carrying the graph's numbers (P, U) and images (B0, ...), in the
+    order codegen numbers them (``order`` is ``codegen.topo_order`` of the output)."""
     reals, uints = [], []
-    for node in codegen.topo_order(root):
+    for node in order:
         r, u = node.params()
         reals.extend(r)
         uints.extend(u)
-    return reals, uints
+    mf = cl.mem_flags
+    r = np.zeros(max(len(reals), 1), gen.coord_dtype)
+    r[: len(reals)] = reals
+    u = np.zeros(max(len(uints), 1), np.uint32)
+    u[: len(uints)] = uints
+    images = [image for node in order for image in node.buffers()]
+    return [
+        cl.Buffer(context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=array)
+        for array in (r, u, *images)
+    ]
 
 
 def show_source(field, *, precision="float32", ctx=None):
