@@ -132,6 +132,9 @@ def test_tileable_sites_wrap_at_the_unit_square():
         base = field.sample(xs, ys)
         for dx, dy in [(1, 0), (0, -1), (3, 2)]:
             assert_allclose(field.sample(xs + dx, ys + dy), base, atol=1e-5, err_msg=output)
+    for metric in ("manhattan", "chebyshev"):
+        field = tl.voronoi(scale=5, seed=3, metric=metric, output="edge", tileable=True)
+        assert_allclose(field.sample(xs - 2, ys + 1), field.sample(xs, ys), atol=1e-5)
     _check({"seed": 3, "output": "f2", "tileable": True}, xs * 4, ys * 4, scale=5.0)
     _check({"seed": 3, "output": "cell_id", "tileable": True}, xs, ys, scale=5.0)
 
@@ -165,6 +168,59 @@ def test_lipschitz_and_ordering_properties():
     fm = tl.voronoi(seed=2, metric="manhattan")
     diff = np.abs(fm.sample(qx, qy).astype(np.float64) - fm.sample(xs, ys))
     assert (diff <= np.abs(qx - xs) + np.abs(qy - ys) + 4e-6).all()
+
+
+@pytest.mark.parametrize("metric", ["manhattan", "chebyshev"])
+@pytest.mark.parametrize("jitter", [0.0, 0.5, 1.0])
+def test_polygonal_metric_edges_match_brute_force(metric, jitter):
+    # the reference finds each bisector by bisection over balls (an independent route to the
+    # kernel's closed-form polylines); jitter 0 puts whole tie wedges next to every cell
+    xs, ys = _points(2500, seed=30 + int(10 * jitter) + len(metric))
+    _check({"seed": 17, "jitter": jitter, "metric": metric, "output": "edge"}, xs, ys)
+    offset = 3e8  # huge coordinates: the same bound
+    got = tl.voronoi(seed=17, jitter=jitter, metric=metric, output="edge").sample(
+        xs[:500] + offset, ys[:500] - offset
+    )
+    want = vref.voronoi(
+        xs[:500] + offset, ys[:500] - offset, 17, jitter=jitter, metric=metric, output="edge"
+    )
+    assert_allclose(got, want, rtol=0, atol=ATOL)
+
+
+def _norm(metric, dx, dy):
+    if metric == "manhattan":
+        return np.abs(dx) + np.abs(dy)
+    if metric == "chebyshev":
+        return np.maximum(np.abs(dx), np.abs(dy))
+    return np.hypot(dx, dy)
+
+
+@pytest.mark.parametrize("metric", ["euclidean", "manhattan", "chebyshev"])
+def test_edge_properties_under_every_metric(metric):
+    # on many samples: 1-Lipschitz under the metric, >= (F2 - F1) / 2 (a point as near to
+    # another site is at least that far by the triangle inequality), <= the distance to the
+    # midpoint of the two nearest sites, and 0 on borders
+    xs, ys = _points(400000, spread=1000.0, seed=40 + len(metric))
+    field = tl.voronoi(seed=21, metric=metric, output="edge")
+    edge = field.sample(xs, ys).astype(np.float64)
+    gap = tl.voronoi(seed=21, metric=metric, output="f2-f1").sample(xs, ys)
+    assert (edge >= 0).all()
+    assert (edge >= gap / 2 - 2e-6).all()
+    h = 1e-3
+    ang = rng.uniform(0, 2 * np.pi, xs.size)
+    qx, qy = xs + h * np.cos(ang), ys + h * np.sin(ang)
+    step = _norm(metric, qx - xs, qy - ys)
+    assert (np.abs(field.sample(qx, qy) - edge) <= step * (1 + 1e-3) + 4e-6).all()
+    # a pair of neighbouring sites: their midpoint is equidistant from both, so where no third
+    # site is nearer it lies on the border
+    g = np.random.default_rng(42)
+    ci, cj = g.integers(-500, 500, 20000), g.integers(-500, 500, 20000)
+    ax, ay, _ = vref.sites(ci, cj, 21, 1.0)
+    bx, by, _ = vref.sites(ci + g.integers(-1, 2, ci.size), cj + 1, 21, 1.0)
+    mx, my = (ax + bx) / 2, (ay + by) / 2
+    on_border = vref.voronoi(mx, my, 21, metric=metric, output="f2-f1") < 1e-9
+    assert on_border.sum() > 1000
+    assert np.abs(field.sample(mx[on_border], my[on_border])).max() < 1e-5
 
 
 def test_edge_is_zero_on_borders():
@@ -222,7 +278,7 @@ def test_composes_with_the_field_graph():
         ({"metric": "cosine"}, "metric"),
         ({"output": "f3"}, "output"),
         ({"smoothness": -1}, "smoothness"),
-        ({"output": "edge", "metric": "manhattan"}, "euclidean"),
+        ({"output": "edge", "metric": "minkowski"}, "minkowski"),
         ({"scale": 2.5, "tileable": True}, "integer"),
         ({"scale": 0}, "scale"),
     ],

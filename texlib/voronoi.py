@@ -131,10 +131,12 @@ def voronoi(
         search within 128 rings of cells).
     output : str
         ``"f1"`` (distance to the nearest site), ``"f2"`` (second nearest), ``"f2-f1"``,
-        ``"edge"`` (Euclidean distance to the border of the nearest site's cell: 0 on borders,
-        1-Lipschitz; ``metric="euclidean"`` only), ``"cell_value"`` (a hash of the nearest
-        cell, uniform in [0, 1)), ``"cell_id"`` (``(j mod 4096) * 4096 + (i mod 4096)`` for
-        the nearest cell ``(i, j)``: an integer below 2**24, exact in float32), ``"position"``
+        ``"edge"`` (distance under the metric to the border of the nearest site's cell, i.e.
+        to the nearest point that another site is at least as near to: 0 on borders,
+        1-Lipschitz under the metric, >= (F2 - F1) / 2; not for ``minkowski``),
+        ``"cell_value"`` (a hash of the nearest cell, uniform in [0, 1)), ``"cell_id"``
+        (``(j mod 4096) * 4096 + (i mod 4096)`` for the nearest cell ``(i, j)``: an integer
+        below 2**24, exact in float32), ``"position"``
         (2 channels: the nearest site in texture coordinates; in [0, 1) when tileable),
         ``"smooth_f1"`` (``-s log sum_k exp(-d_k / s)`` with ``s = smoothness``, over the
         sites with ``d_k < F1 + 12 s``; F1 when ``s = 0``).
@@ -155,7 +157,7 @@ def voronoi(
     ------
     ValueError
         For jitter outside [0, 1], an exponent below 0.25 or not finite, a smoothness
-        outside [0, 4], an unknown metric or output, ``edge`` with a non-Euclidean metric, or the
+        outside [0, 4], an unknown metric or output, ``edge`` with ``metric="minkowski"``, or the
         errors of :func:`texlib.perlin` (scale, seed, tileable, at).
 
     Notes
@@ -182,10 +184,10 @@ def voronoi(
     smoothness = check_real("smoothness", smoothness, low=0, high=4)
     check_choice("metric", metric, tuple(_METRICS))
     check_choice("output", output, tuple(_OUTPUTS))
-    if output == "edge" and metric != "euclidean":
+    if output == "edge" and metric == "minkowski":
         raise ValueError(
-            f"output='edge' is the Euclidean distance to the cell border and needs "
-            f"metric='euclidean', got metric={metric!r}"
+            "output='edge' needs metric='euclidean', 'manhattan' or 'chebyshev' (their cell "
+            "borders are lines and polylines, measured exactly); got metric='minkowski'"
         )
     at = _check_at(at)
     if len(at) != 2:

@@ -12,15 +12,17 @@
 // its sites are at distance >= B(r) = (r - 1) + m + (1 - jitter) / 2. The search scans rings
 // 0 and 1 (the 3x3 block), then ring after ring while some point of the vector still has its
 // target distance >= B(r): F1 for f1/cell outputs, F2 for f2 outputs, F1 + 2 edge for the edge
-// pass (a bisector is at least (d_k - d1) / 2 from p), F1 + 12 s for smooth_f1. Anything not
+// pass (a point q that s_k is as near to as s_1 has 2 rho(p, q) >= d_k - d_1 by the triangle
+// inequality, so rho(p, q) >= (d_k - d_1) / 2), F1 + 12 s for smooth_f1. Anything not
 // scanned is provably farther. At full jitter ring 2 is needed for about 2e-4 of points (F2).
 //
 // Ties (jitter 0 puts many sites at equal distances): the nearest site is the one with the
 // smallest distance, then the smaller lattice row, then the smaller column. It depends only on
 // p, so it never differs between renders or tiles.
 //
-// Outputs: f1, f2, f2 - f1, edge (Euclidean distance to the cell's border: the smallest
-// (d_k^2 - d_1^2) / (2 |s_k - s_1|) over the other sites, exact for Euclidean cells), cell
+// Outputs: f1, f2, f2 - f1, edge (distance under the metric to the border of the nearest
+// site's cell: the smallest distance from p to a point that another site s_k is at least as
+// near to, found per s_k in closed form; below), cell
 // value (a hash of the nearest cell in [0, 1)), cell id ((j mod 4096) 4096 + (i mod 4096), an
 // integer below 2^24), position (the nearest site, in lattice units; texlib/voronoi.py divides
 // by scale), smooth f1 (-s log sum_k exp(-d_k / s) over the sites with d_k < d_1 + 12 s).
@@ -204,19 +206,75 @@ inline void _tl_vor_ring(const _tl_vor_point *q, _tl_vor_best *best, int r, int 
     }
 }
 
-// Edge pass: the smallest distance from p to the bisector of the nearest site and another
-// site of ring r.
+// Distance under L-infinity from p to the closed region where s_k is at least as near as s_1,
+// with (px, py) = p - s_1 and (dx, dy) = s_k - s_1. The plane's symmetries (swapping the axes,
+// mirroring them) keep L-infinity and bring d to dx >= |dy|, dx > 0, dy >= 0. There the
+// bisector max(|x|, |y|) = max(|x - dx|, |y - dy|) is a polyline: the vertical segment
+// x = dx/2, dy - dx/2 <= y <= dx/2 (where both distances are horizontal), the ray from
+// (dx/2, dx/2) along (-1, 1) and the ray from (dx/2, dy - dx/2) along (1, -1) (where one
+// distance is vertical: on them it grows as fast as the other). The distance to a segment
+// x = h, y in [lo, hi] is max(|px - h|, distance of py to [lo, hi]); to a 45-degree ray it is
+// |px + py - c| / 2 (c the ray's x + y) when the nearest point of its line is on the ray, and
+// never less than to the ray's start (a segment end) otherwise. When dy = 0 the two sites tie
+// on two whole wedges |y| >= max(|x|, |x - dx|), bounded by both mirror images of the rays:
+// both are taken, and points inside a wedge are at distance 0 (tested geometrically: their
+// two float distances may round apart).
+inline realv _tl_vor_edge_linf(realv px, realv py, realv dx, realv dy)
+{
+    rmaskv swap = TL_FABS(dy) > TL_FABS(dx);
+    realv t = px;
+    px = TL_SELECT(px, py, swap);
+    py = TL_SELECT(py, t, swap);
+    t = dx;
+    dx = TL_SELECT(dx, dy, swap);
+    dy = TL_SELECT(dy, t, swap);
+    px = TL_SELECT(px, -px, dx < (real_t)0);
+    py = TL_SELECT(py, -py, dy < (real_t)0);
+    dx = TL_FABS(dx);
+    dy = TL_FABS(dy);
+    const realv inf = (realv)((real_t)INFINITY);
+    realv h = (real_t)0.5 * dx;
+    realv off = TL_FMAX(TL_FMAX(dy - h - py, py - h), (realv)((real_t)0));
+    realv dist = TL_FMAX(TL_FABS(px - h), off);
+    realv s = px + py, m = px - py;
+    dist = TL_FMIN(dist, TL_SELECT(inf, (real_t)0.5 * TL_FABS(s - dx), py > px));
+    dist = TL_FMIN(dist, TL_SELECT(inf, (real_t)0.5 * TL_FABS(s - dy), m > dx - dy));
+    rmaskv flat = dy == (real_t)0;
+    dist = TL_FMIN(dist, TL_SELECT(inf, (real_t)0.5 * TL_FABS(m - dx), flat && -py > px));
+    dist = TL_FMIN(dist, TL_SELECT(inf, (real_t)0.5 * TL_FABS(m), flat && s > dx));
+    rmaskv wedge = flat && TL_FABS(py) >= TL_FMAX(TL_FABS(px), TL_FABS(px - dx));
+    return TL_SELECT(dist, (realv)((real_t)0), wedge);
+}
+
+// Distance under the metric from p to the region where s_k is at least as near as s_1 (the
+// border of s_1's cell is where the nearest of these regions begins). Euclidean: the bisector
+// is a line, (|p - s_k|^2 - |p - s_1|^2) / (2 |s_k - s_1|) away. Manhattan: u = x + y,
+// v = x - y maps L1 isometrically onto L-infinity (|x| + |y| = max(|u|, |v|)).
+inline realv _tl_vor_edge_distance(realv px, realv py, realv dx, realv dy, realv key_k,
+                                   realv key_1, int metric)
+{
+    if (metric == TL_VORONOI_EUCLIDEAN)
+        return (key_k - key_1) / ((real_t)2 * sqrt(dx * dx + dy * dy));
+    if (metric == TL_VORONOI_MANHATTAN)
+        return _tl_vor_edge_linf(px + py, px - py, dx + dy, dx - dy);
+    return _tl_vor_edge_linf(px, py, dx, dy);
+}
+
+// Edge pass: the smallest distance from p to the region of the nearest site and another
+// site of ring r (0 where they tie at p: p is on the border).
 inline void _tl_vor_edge_ring(const _tl_vor_point *q, const _tl_vor_best *best, int r,
-                              realv *edge)
+                              int metric, realv *edge)
 {
     _TL_VOR_FOR_RING(r, a, b) {
         realv sx, sy;
         uintv h;
         _tl_vor_site(q, a, b, &sx, &sy, &h);
         rmaskv other = TL_RMASK((intv)(64 * b + a) != best->t1);
-        realv dx = sx - q->fx, dy = sy - q->fy;
-        realv ex = sx - best->s1x, ey = sy - best->s1y;
-        realv bis = (dx * dx + dy * dy - best->k1) / ((real_t)2 * sqrt(ex * ex + ey * ey));
+        realv key = _tl_vor_key(sx - q->fx, sy - q->fy, metric, (real_t)1);
+        realv bis = _tl_vor_edge_distance(q->fx - best->s1x, q->fy - best->s1y,
+                                          sx - best->s1x, sy - best->s1y, key, best->k1,
+                                          metric);
+        bis = TL_SELECT(bis, (realv)((real_t)0), key <= best->k1);
         *edge = TL_SELECT(*edge, bis, other && bis < *edge);
     }
 }
@@ -292,12 +350,12 @@ TL_INLINE realv tl_voronoi2(coordv px, coordv py, uint seed, coord_t period, rea
         }
         return TL_REAL(((cj & 0xFFFu) << 12) | (ci & 0xFFFu));
     }
-    if (output == TL_VORONOI_EDGE) {  // Euclidean only (texlib/voronoi.py enforces it)
+    if (output == TL_VORONOI_EDGE) {  // not minkowski (texlib/voronoi.py enforces it)
         realv edge = (realv)((real_t)INFINITY);
         for (int r = 0; r < _TL_VOR_MAX_RING; ++r) {
             if (r >= 2 && !_TL_ANY(d1 + (real_t)2 * edge >= _tl_vor_bound(&q, r)))
                 break;
-            _tl_vor_edge_ring(&q, &best, r, &edge);
+            _tl_vor_edge_ring(&q, &best, r, metric, &edge);
         }
         return edge;
     }

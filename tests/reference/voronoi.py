@@ -49,6 +49,93 @@ def _dist(key, metric, exponent):
     return key
 
 
+# Unit balls of the polygonal metrics, as polygons (corners in order), and the lines along which
+# rho(q - c) stops being linear in q: the axes through c (manhattan), the diagonals (chebyshev).
+_BALL = {
+    "manhattan": ((1, 0), (0, 1), (-1, 0), (0, -1)),
+    "chebyshev": ((1, 1), (-1, 1), (-1, -1), (1, -1)),
+}
+_KINKS = {"manhattan": ((1, 0), (0, 1)), "chebyshev": ((1, 1), (1, -1))}
+_EDGE_CANDIDATES = 8  # nearest other sites tried; asserted to be enough
+
+
+def _cross(ax, ay, bx, by):
+    return ax * by - ay * bx
+
+
+def _edge_polygonal(x, y, s1x, s1y, sx, sy, order, metric, check):
+    """Distance under ``metric`` from each point to the nearest point q where some other site
+    is at least as near as the nearest site s1: for each candidate site s, the smallest t
+    whose ball around p holds a q with g(q) = rho(q - s1) - rho(q - s) >= 0, by bisection on
+    t. g is linear between the kink lines of its two terms, so its maximum over the ball (a
+    polygon) is at a vertex of the arrangement of the ball's sides and those lines: a ball
+    corner, a side crossing a line, or two lines crossing inside the ball."""
+    rows = np.arange(order.shape[0])[:, None]
+    pick = order[:, 1 : _EDGE_CANDIDATES + 1]
+    cx, cy = sx[rows, pick], sy[rows, pick]  # (n, K) candidate sites
+    rest = order[:, _EDGE_CANDIDATES + 1]
+    rx, ry = sx[rows[:, 0], rest][:, None], sy[rows[:, 0], rest][:, None]
+    px, py = np.broadcast_to(x, cx.shape), np.broadcast_to(y, cy.shape)
+
+    def rho(dx, dy):
+        return _key(dx, dy, metric, 1.0)
+
+    def g(qx, qy):
+        return rho(qx - s1x[..., None], qy - s1y[..., None]) - rho(
+            qx - cx[..., None], qy - cy[..., None]
+        )
+
+    lines = [(ox, oy, ux, uy) for ox, oy in ((s1x, s1y), (cx, cy)) for ux, uy in _KINKS[metric]]
+    lines = [
+        (np.broadcast_to(ox, cx.shape), np.broadcast_to(oy, cx.shape), ux, uy)
+        for ox, oy, ux, uy in lines
+    ]
+    crossings = []  # (qx, qy) where two non-parallel kink lines meet: independent of t
+    for i, (ax, ay, aux, auy) in enumerate(lines):
+        for bx, by, bux, buy in lines[i + 1 :]:
+            det = _cross(aux, auy, bux, buy)
+            if det != 0:
+                lam = _cross(bx - ax, by - ay, bux, buy) / det
+                crossings.append((ax + lam * aux, ay + lam * auy))
+    kx = np.stack([c[0] for c in crossings], -1)
+    ky = np.stack([c[1] for c in crossings], -1)
+
+    def best_in_ball(t):
+        corners = [(px + t * bx, py + t * by) for bx, by in _BALL[metric]]
+        qx = [c[0][..., None] for c in corners]
+        qy = [c[1][..., None] for c in corners]
+        for (ax, ay), (bx, by) in zip(corners, corners[1:] + corners[:1], strict=True):
+            ex, ey = bx - ax, by - ay
+            for ox, oy, ux, uy in lines:
+                det = _cross(ex, ey, ux, uy)  # 0 once t is below the rounding of p
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    lam = _cross(ox - ax, oy - ay, ux, uy) / det
+                    ok = (lam >= 0) & (lam <= 1)
+                    qx.append(np.where(ok, ax + lam * ex, px)[..., None])
+                    qy.append(np.where(ok, ay + lam * ey, py)[..., None])
+        inside = rho(kx - px[..., None], ky - py[..., None]) <= t[..., None]
+        values = np.concatenate(
+            [
+                g(np.concatenate(qx, -1), np.concatenate(qy, -1)),
+                np.where(inside, g(kx, ky), -np.inf),
+            ],
+            -1,
+        )
+        return values.max(-1)
+
+    lo = np.zeros(cx.shape)
+    hi = rho(cx - px, cy - py)  # the ball of this radius holds the site itself
+    for _ in range(48):  # hi - lo ends below 4e-15 of the site distance
+        mid = (lo + hi) / 2
+        reach = best_in_ball(mid) >= 0
+        hi, lo = np.where(reach, mid, hi), np.where(reach, lo, mid)
+    res = np.where(g(px[..., None], py[..., None])[..., 0] >= 0, 0.0, hi).min(axis=1)
+    f1 = rho(s1x - x, s1y - y)[:, 0]
+    untried = rho(rx - x, ry - y)[:, 0]
+    assert not check or ((untried - f1) / 2 > res).all(), "too few edge candidates"
+    return res
+
+
 def voronoi(
     px,
     py,
@@ -113,11 +200,16 @@ def voronoi(
             res = pos if period is None else np.mod(pos, period)
         elif output == "edge":
             s1x, s1y = sx[rows, first][:, None], sy[rows, first][:, None]
-            sep = np.sqrt((sx - s1x) ** 2 + (sy - s1y) ** 2)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                bis = (key - k1[:, None]) / (2 * sep)
-            bis[rows, first] = np.inf
-            res = bis.min(axis=1)
+            if metric == "euclidean":
+                sep = np.sqrt((sx - s1x) ** 2 + (sy - s1y) ** 2)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    bis = (key - k1[:, None]) / (2 * sep)
+                bis[rows, first] = np.inf
+                res = bis.min(axis=1)
+            elif metric in ("manhattan", "chebyshev"):
+                res = _edge_polygonal(x, y, s1x, s1y, sx, sy, order, metric, check)
+            else:
+                raise ValueError("edge is not defined for minkowski")
             assert not check or (d1 + 2 * res < bound).all(), "window too small for edge"
         elif output == "smooth_f1":
             if smoothness == 0:
