@@ -111,6 +111,19 @@ def test_resize_border_modes_follow_the_formula(mode):
     assert_allclose(got, ref.linear_resize(img, (20, 25), mode, 0.3), rtol=0, atol=ATOL)
 
 
+@pytest.mark.parametrize("mode", MODES)
+@pytest.mark.parametrize("dst", [(90, 150), (50, 53), (37, 30)])
+def test_wide_resize_strips_follow_the_formula(mode, dst):
+    """At least 32 columns: on AVX-512 a 16-column strip whose taps lie in 32 consecutive
+    pixels reads them with two vector loads and permutes; the others (wrapped or constant
+    edges, shrinks by more than about 2: 70 -> 30) gather. Both give the formula."""
+    img = _img((40, 70), seed=18)
+    got = resample.resize_bilinear(img, dst, antialias=False, mode=mode, cval=0.3)
+    assert_allclose(got, ref.linear_resize(img, dst, mode, 0.3), rtol=0, atol=ATOL)
+    if mode == "nearest":
+        assert_array_equal(got, _cv2(img, dst, "linear"))
+
+
 def test_resize_same_size_is_the_identity():
     img = _img((17, 19))
     assert_array_equal(resample.resize_bilinear(img, (17, 19)), img)
@@ -160,6 +173,38 @@ def test_resize_exact_2x_fast_path_equals_the_formula_and_cv2():
     assert_array_equal(fast, resample.resize_bilinear(img, (32, 48)))  # area: the same
     assert_array_equal(fast, _cv2(img, (32, 48), "linear"))
     assert_array_equal(fast, _cv2(img, (32, 48), "area"))
+
+
+@pytest.mark.parametrize("width", [1, 4, 8])
+def test_gpu_style_resize_code_paths(monkeypatch, width):
+    """What a GPU gets (narrow vectors, driver-chosen groups, a work-item per vector, no
+    zero-copy outputs, no AVX-512 permutes) gives the same values as the PoCL layout."""
+    import texlib._buffers as buffers
+    from texlib import _device
+
+    img = _img((70, 134), seed=19)
+    calls = [  # each returns a list of arrays
+        lambda: [resample.resize_bilinear(img, (35, 67))],  # exact 2x
+        lambda: [resample.resize_bilinear(img, (150, 301), antialias=False, mode="wrap")],
+        lambda: [resample.resize_bilinear(img, (23, 50))],  # area tables
+        lambda: resample.mipmaps(img),
+    ]
+    wants = [call() for call in calls]
+    facts = _device.context_facts(_device.default_context())
+    forced = facts.__class__(
+        **{
+            **facts.__dict__,
+            "vector_width": width,
+            "host_unified_memory": False,
+            "grid_local_size": None,
+            "points_local_size": None,
+        }
+    )
+    for module in (resample, filters, buffers):
+        monkeypatch.setattr(module, "context_facts", lambda ctx: forced)
+    for call, want in zip(calls, wants, strict=True):
+        for got, expected in zip(call(), want, strict=True):
+            assert_array_equal(got, expected)
 
 
 # ---- mipmaps -----------------------------------------------------------------------------------

@@ -23,6 +23,7 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
+import pyopencl as cl
 
 from ._buffers import OutputBuffer, aligned_empty
 from ._device import context_facts, get_queue
@@ -176,15 +177,22 @@ def _enqueue_resize(queue, in_buf, in_shape, out_buf, out_shape, ty, tx, cval, w
     double = work == np.float64
     facts = context_facts(queue.context)
     width = facts.vector_width_double if double else facts.vector_width
-    # PoCL: a fixed shape (one compile), 2048 outputs per work-group (measured best).
-    local = (16, 1, 1) if facts.grid_local_size is not None else None
+    cpu = facts.grid_local_size is not None
+    # PoCL, table kernels: a fixed shape (one compile), 2048 outputs per work-group
+    # (measured best).
+    local = (16, 1, 1) if cpu else None
     ctx = queue.context
     head = [np.int32(out_rows), np.int32(out_cols)]
     src = [in_buf, np.int32(rows), np.int32(cols)]
-    grid = (-(-out_cols // width), out_rows, count)
+    vectors = -(-out_cols // width)
+    grid = (vectors, out_rows, count)
     if ty.kind == "half" and tx.kind == "half":
         kernel = program_kernels(queue, "resample/mip.cl", double=double)["mip2_grid"]
-        args = []
+        # CPUs: a work-item (and work-group) walks a whole output row; GPUs: one vector.
+        span = vectors if cpu else 1
+        args = [np.int32(span)]
+        grid = (-(-vectors // span), out_rows, count)
+        local = (1, 1, 1) if cpu else None
     elif ty.kind != "area" and tx.kind != "area":
         kernel = program_kernels(
             queue, "resample/bilinear.cl", double=double, coord_double=facts.fp64
@@ -217,7 +225,20 @@ def _enqueue_resize(queue, in_buf, in_shape, out_buf, out_shape, ty, tx, cval, w
             np.int32(ix.shape[1]),
             work.type(cval),
         ]
-    launch(queue, kernel, grid, out_buf, *head, *src, *args, local_size=local, wait=False)
+    _launch_typed(queue, kernel, grid, out_buf, *head, *src, *args, local_size=local)
+
+
+def _launch_typed(queue, kernel, grid, *args, local_size):
+    """:func:`launch` (without waiting) with the kernel's scalar argument types declared
+    first, from the NumPy scalars passed (every scalar must be one): pyopencl converts an
+    undeclared scalar in ~12 us a call on PoCL (measured), a declared one is packed by
+    ``struct``. The kernel objects are per context and used only here."""
+    if not getattr(kernel, "_tl_arg_types_set", False):
+        kernel.set_arg_types(
+            [None if isinstance(a, cl.MemoryObjectHolder) else a.dtype for a in args]
+        )
+        kernel._tl_arg_types_set = True
+    return launch(queue, kernel, grid, *args, local_size=local_size, wait=False)
 
 
 def _to_layout(planes, channels, dtype):
@@ -499,7 +520,7 @@ def sample_bilinear(image, u, v, *, mode="wrap", cval=0.0, ctx=None):
     ]
     ctxt = queue.context
     with OutputBuffer(queue, out) as buf:
-        launch(
+        _launch_typed(
             queue,
             kernel,
             (max(n, 1),),
@@ -514,7 +535,6 @@ def sample_bilinear(image, u, v, *, mode="wrap", cval=0.0, ctx=None):
             np.int32(mode),
             np.float32(cval),
             local_size=facts.points_local_size,
-            wait=False,
         )
     result = out[:n].reshape(shape + ((channels,) if image.ndim == 3 else ()))
     return result

@@ -130,6 +130,14 @@ __kernel void sample_points(__global float *out, const int n, __global const coo
 // output rows read it (an upscale by 2 gathers each input row once, not four times).
 // Everything stays in vector registers: building the vectors through private arrays cost
 // 4x (measured: 18 ms against 4 ms for 2048^2 -> 4096^2).
+//
+// The gathers (2 x TL_W scalar loads per input row) are most of the kernel's time. On
+// AVX-512 (float, TL_W = 16) a strip whose taps all lie in 2 TL_W consecutive input pixels
+// (any upscale, shrinks by less than about 2, away from wrapped or constant edges) reads
+// those with two contiguous vector loads and picks its lanes with the two-source permute
+// vpermi2ps: the 2048^2 -> 4096^2 kernel took 10 ms instead of 18 (measured on PoCL; plain
+// contiguous loads in place of the gathers, a bound, took 9). OpenCL's shuffle2 is no
+// substitute (out of line on PoCL: 47 ms). Other strips and devices gather.
 
 #if TL_W == 1
 #define _TL_GATHER(p, i) ((p)[i])
@@ -154,12 +162,40 @@ typedef intv __attribute__((aligned(sizeof(int)))) _tl_bilinear_iu;
 #define _TL_LOAD_G(t, p) (*(__global const t *)(p))
 #endif
 
+#if TL_W == 16 && !TL_REAL_DOUBLE && defined(__AVX512F__)
+#define _TL_PERMUTE 1
+#else
+#define _TL_PERMUTE 0
+#endif
+
+// Where a strip's taps are: x0, x1 (cval lanes read pixel 0), and with _TL_PERMUTE, whether
+// they all lie in [base, base + 2 TL_W) and their offsets p0, p1 from base there.
+typedef struct {
+    intv x0, x1;
+#if _TL_PERMUTE
+    int window, base;
+    intv p0, p1;
+#endif
+} _tl_taps;
+
 // h of one input row at the strip's TL_W columns; lanes of cx0 < 0 (cx1 < 0) read cval.
-inline realv _tl_lerp_row(__global const real_t *row, const intv x0, const intv x1,
-                          const intv cx0, const intv cx1, const realv fx, const int use_cval,
-                          const real_t cval)
+TL_INLINE realv _tl_lerp_row(__global const real_t *row, const _tl_taps t, const intv cx0,
+                             const intv cx1, const realv fx, const int use_cval,
+                             const real_t cval)
 {
-    realv a = _TL_GATHER(row, x0), b = _TL_GATHER(row, x1);
+    realv a, b;
+#if _TL_PERMUTE
+    if (t.window) {
+        const realv lo = _TL_LOAD_G(_tl_bilinear_u, row + t.base);
+        const realv hi = _TL_LOAD_G(_tl_bilinear_u, row + t.base + TL_W);
+        a = __builtin_ia32_vpermi2varps512(lo, t.p0, hi);
+        b = __builtin_ia32_vpermi2varps512(lo, t.p1, hi);
+    } else
+#endif
+    {
+        a = _TL_GATHER(row, t.x0);
+        b = _TL_GATHER(row, t.x1);
+    }
     if (use_cval) {
         a = TL_SELECT(a, (realv)cval, TL_RMASK(cx0 < 0));
         b = TL_SELECT(b, (realv)cval, TL_RMASK(cx1 < 0));
@@ -186,7 +222,16 @@ __kernel void resize_linear_grid(__global real_t *out, const int out_rows, const
     const intv cx0 = _TL_LOAD_G(_tl_bilinear_iu, x0s + c0);
     const intv cx1 = _TL_LOAD_G(_tl_bilinear_iu, x1s + c0);
     const realv fx = _TL_LOAD_G(_tl_bilinear_u, fxs + c0);
-    const intv x0 = cx0 < 0 ? (intv)0 : cx0, x1 = cx1 < 0 ? (intv)0 : cx1;
+    _tl_taps t;
+    t.x0 = cx0 < 0 ? (intv)0 : cx0;
+    t.x1 = cx1 < 0 ? (intv)0 : cx1;
+#if _TL_PERMUTE
+    // base: the first lane's tap, moved left where the two loads would pass the row's end
+    t.base = t.x0.s0 < cols - 2 * TL_W ? t.x0.s0 : cols - 2 * TL_W;
+    t.p0 = t.x0 - t.base;
+    t.p1 = t.x1 - t.base;
+    t.window = cols >= 2 * TL_W && !any(((t.p0 | t.p1) & ~(2 * TL_W - 1)) != 0);
+#endif
     const int whole = out_cols - c0 >= TL_W;
     int py0 = -2, py1 = -2;
     realv h0 = (realv)0, h1 = (realv)0;
@@ -198,13 +243,13 @@ __kernel void resize_linear_grid(__global real_t *out, const int out_rows, const
             else if (y0 < 0)
                 h0 = (realv)cval;
             else
-                h0 = _tl_lerp_row(src + (long)y0 * cols, x0, x1, cx0, cx1, fx, use_cval, cval);
+                h0 = _tl_lerp_row(src + (long)y0 * cols, t, cx0, cx1, fx, use_cval, cval);
             if (y1 == y0)
                 h1 = h0;
             else if (y1 < 0)
                 h1 = (realv)cval;
             else
-                h1 = _tl_lerp_row(src + (long)y1 * cols, x0, x1, cx0, cx1, fx, use_cval, cval);
+                h1 = _tl_lerp_row(src + (long)y1 * cols, t, cx0, cx1, fx, use_cval, cval);
             py0 = y0;
             py1 = y1;
         }
