@@ -4,9 +4,11 @@ Workloads (issue 5): gaussian sigma=3, box 5 and Sobel magnitude on 2048x2048 fl
 resize 2048 -> 1024 and 2048 -> 4096; the mip chain of a 4096x4096 float32 image. Every
 library computes into a new array; Msamples/s = output pixels per second (the mip chain
 counts levels 1..12), the median of ``repeats`` timed calls after a warm-up call. Each peer
-library runs in a block of its own (interleaving libraries call by call let OpenCV's
-spinning thread pool steal the cores from the next library); texlib's variants (reflect and
-wrap) are interleaved call by call, so that their ratio sees the same machine.
+library runs in blocks of its own (interleaving libraries call by call let OpenCV's spinning
+thread pool steal the cores from the next library); texlib's variants (reflect and wrap) are
+interleaved call by call, so that their ratio sees the same machine, and alternate with the
+OpenCV row the ratios divide by in short blocks (an untimed call first), so that the ratio
+sees the same machine too (this shared VM drifts up to 2x within a minute).
 ``max_err`` is the largest difference from the float64 reference of the same definition
 (scipy.ndimage in float64 for the filters, in the row's mode; the half-pixel bilinear or
 exact area formula for resampling, level 1 for the mip chain; "-" where a peer defines the
@@ -74,6 +76,23 @@ def _mip_pixels(side):
     return total
 
 
+ONE_THREAD = "(1 thread)"
+
+
+def _one_thread(fn):
+    """``fn`` run with OpenCV limited to one thread."""
+
+    def call():
+        threads = cv2.getNumThreads()
+        cv2.setNumThreads(1)
+        try:
+            return fn()
+        finally:
+            cv2.setNumThreads(threads)
+
+    return call
+
+
 def workloads():
     """``[(name, output_pixels, reference(mode) -> float64 array, {label: fn}, comparable)]``;
     ``comparable``: label prefixes of the libraries whose definition the reference is
@@ -127,6 +146,10 @@ def workloads():
             return chain
 
         mips["cv2 INTER_AREA chain"] = cv2_mips
+        # the issue's bar is OpenCV on one thread: the same calls with cv2.setNumThreads(1)
+        for table in (gauss, box, sob, down, up, mips):
+            label = next(label for label in table if label.startswith("cv2"))
+            table[f"{label} {ONE_THREAD}"] = _one_thread(table[label])
     if ndi is not None:
         gauss["scipy gaussian_filter"] = lambda: ndi.gaussian_filter(img, 3.0)
         box["scipy uniform_filter"] = lambda: ndi.uniform_filter(img, 5)
@@ -214,6 +237,20 @@ def _max_err(result, want):
     return float(np.abs(np.asarray(result, np.float64) - want).max())
 
 
+_BLOCK = 3  # timed calls per turn when texlib and OpenCV alternate
+
+
+def _timed_block(fns, group, count, times):
+    """One untimed call (it absorbs the previous library's spinning threads), then ``count``
+    timed rounds of the group's labels, call by call."""
+    fns[group[0]]()
+    for _ in range(count):
+        for label in group:
+            t0 = time.perf_counter()
+            fns[label]()
+            times[label].append(time.perf_counter() - t0)
+
+
 def run(repeats=15):
     """Time every workload and library; return one dict per row.
 
@@ -235,19 +272,16 @@ def run(repeats=15):
             else:
                 errors[label] = None
             del result
-        # texlib's variants interleaved call by call (so that wrap vs reflect sees the same
-        # machine), each peer library in a block of its own
-        groups = [[label for label in fns if label.startswith("texlib")]]
-        groups += [[label] for label in fns if not label.startswith("texlib")]
-        for group in groups:
-            fns[group[0]]()
-            for _ in range(repeats):
-                for label in group:
-                    t0 = time.perf_counter()
-                    fns[label]()
-                    times[label].append(time.perf_counter() - t0)
-        medians = {label: statistics.median(t) for label, t in times.items()}
+        ours = [label for label in fns if label.startswith("texlib")]
         cv2_label = next((label for label in fns if label.startswith("cv2")), None)
+        blocks = [ours] + ([[cv2_label]] if cv2_label else [])
+        for _ in range(-(-repeats // _BLOCK)):  # texlib and its cv2 bar, in turns
+            for group in blocks:
+                _timed_block(fns, group, _BLOCK, times)
+        for label in fns:
+            if label not in ours and label != cv2_label:
+                _timed_block(fns, [label], repeats, times)
+        medians = {label: statistics.median(t) for label, t in times.items()}
         for label in fns:
             ratio = medians[cv2_label] / medians[label] if cv2_label else None
             rows.append(
@@ -282,6 +316,14 @@ def markdown(rows):
         if "texlib wrap" in speeds:
             ratio = speeds["texlib wrap"] / speeds["texlib reflect"]
             lines.append(f"- {w}: texlib wrap / reflect speed = {ratio:.2f}")
+        single = next((v for k, v in speeds.items() if k.endswith(ONE_THREAD)), None)
+        if single:
+            ours = ", ".join(
+                f"{k[len('texlib ') :] or 'texlib'} {v / single:.2f}"
+                for k, v in speeds.items()
+                if k.startswith("texlib")
+            )
+            lines.append(f"- {w}: x cv2 on one thread: {ours}")
     return "\n".join(lines)
 
 
