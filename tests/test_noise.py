@@ -373,7 +373,7 @@ def test_bad_interp_at_and_base():
         tl.ridged(tl.perlin(), lacunarity=0)
 
 
-def test_positions_beyond_int64_saturate_like_the_reference():
+def test_positions_beyond_the_split_limit_clamp_like_the_reference():
     xs = np.array([2.0**70, -(2.0**70), 1e300, -1e300, 2.0**62 + 2**40])
     ys = np.full_like(xs, 3.0)
     for field, want in [

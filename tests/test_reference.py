@@ -90,13 +90,13 @@ def test_hash_matches_python_integers_and_wraps_negative_cells():
 def test_lattice_matches_exact_floor_modulo_2_32(p):
     cell, nxt, f = ref.lattice(np.array([p]))
     assert cell.dtype == np.int64
-    # the spec saturates floor(p) to the int64 range before reducing it modulo 2^32
-    exact = min(max(math.floor(p), -(2**63)), 2**63 - 1)
-    assert int(cell[0]) % M32 == exact % M32
-    assert int(nxt[0]) % M32 == (exact + 1) % M32
-    assert f[0] == p - float(math.floor(p))
-    if abs(p) < 2.0**62:
-        assert int(cell[0]) == exact
+    # the spec clamps untiled positions to +-(2^51 - 1) before the floor
+    limit = 2**51 - 1
+    q = min(max(p, -limit), limit)
+    exact = math.floor(q)
+    assert int(cell[0]) == exact
+    assert int(nxt[0]) == exact + 1
+    assert f[0] == q - float(exact)
 
 
 @pytest.mark.parametrize("p", [0.0, 2.5, -1.5, -0.25, 7.75, 1e9 + 0.25, -1e9 - 0.25, -3e30])
@@ -222,11 +222,11 @@ def test_huge_positions_wrap_modulo_2_32():
         np.testing.assert_array_equal(
             ref.value3(x, y, z - shift, 11, "bicubic"), ref.value3(x, y, z, 11, "bicubic")
         )
-    # Beyond the int64 range floor(p) saturates (spec section 3): +2^70 is cell 2^63 - 1, that
-    # is 0xFFFFFFFF = -1 modulo 2^32, and -2^70 is cell -2^63 = 0 modulo 2^32.
+    # Untiled positions clamp to +-(2^51 - 1) (spec section 3): +2^70 is cell 2^51 - 1, that
+    # is 0xFFFFFFFF = -1 modulo 2^32, and -2^70 is cell 1 - 2^51 = 1 modulo 2^32.
     np.testing.assert_array_equal(
         ref.value2(np.array([2.0**70, -(2.0**70)]), np.array([3.0, 3.0]), 2),
-        ref.value2(np.array([-1.0, 0.0]), np.array([3.0, 3.0]), 2),
+        ref.value2(np.array([-1.0, 1.0]), np.array([3.0, 3.0]), 2),
     )
     # 1e9 and beyond, negative: the reference follows floor/int64/mod 2^32 literally.
     p = np.array([1e9 + 0.5, -1e9 - 0.5, 1e12 + 0.25, -1e15 + 0.75])

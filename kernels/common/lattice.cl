@@ -1,40 +1,63 @@
 // common/lattice.cl -- split lattice positions into integer cells and fractions.
 //
-// docs/noise_spec.md section 3: cell = floor(p) (saturated to int64, then modulo 2^32, or
-// modulo the tile period P), f = p - floor(p) in [0, 1].
+// docs/noise_spec.md section 3: untiled positions clamped to +-L (L = 2^51 - 1, far beyond
+// the promised 1e9), cell = floor(p) modulo 2^32 (or modulo the tile period P), f = p -
+// floor(p) in [0, 1].
 //
 // Precision (DESIGN decision 3): the split happens in coord_t (double on fp64 devices) and
 // only the fraction is rounded to real_t, so a lattice position of 1e9 keeps as many fraction
 // bits as one near the origin.
 //
 // Speed: PoCL's double floor() and fabs() are out-of-line library calls that run at a
-// fraction of the vector rate, so floor is built from a saturating truncation (one vector
-// instruction): i = trunc(p), d = p - i is exact in coord_t (the fractional bits of p),
-// rounded once to real_t; a negative d means floor = i - 1 and f = d + 1. Saturation (never
-// an out-of-range float-to-int cast, which is undefined) pins |p| >= 2^63 to the int64 limits,
-// where the difference exceeds 1 and the fraction is 0 (p is an integer there). The cell
-// wraps modulo 2^32 by the C99 long-to-uint conversion: the untiled lattice has period 2^32.
-// Tiled positions are first reduced to (-P, P) by an exact p - P trunc(p / P) (|p| < 2^53),
-// then the cells are wrapped in integer arithmetic.
+// fraction of the vector rate. With double coordinates the split rounds by the magic number
+// M = 1.5 2^52: for |p| <= L, s = p + M lies in [2^52, 2^53), where doubles are spaced 1 and
+// the mantissa bits hold 2^51 + round(p), so bits(s) - bits(M) is r = round(p) as an int64
+// (taken from the bits because relaxed math would fold s - M back to p), d = p - r is exact,
+// and where r > p, floor is r - 1 and f = d + 1. A few vector instructions, no int64
+// saturation: fBm-8 ran 12-17% faster than with the saturating truncation this replaced (2D
+// Perlin 0-5%; A/B in one process on PoCL, identical output). A NaN position gives a NaN
+// fraction. Float coordinates (devices without fp64) take a truncation: i = trunc(p), d = p -
+// i exact, negative d means floor = i - 1 and f = d + 1. The cell wraps modulo 2^32: the
+// untiled lattice has period 2^32. Tiled positions are first reduced to (-P, P) by an exact
+// p - P trunc(p / P) (|p| < 2^53), then the cells are wrapped in integer arithmetic.
 
 #include "common/hash.cl"
 
-#if TL_REAL_DOUBLE
-#define _TL_IMASK(m) TL_CONVERT(int, m)
-#else
-#define _TL_IMASK(m) (m)
-#endif
+// 2^51 - 1: p + M then keeps the exponent of M, 2^52 (its bits minus M's are round(p))
+#define _TL_SPLIT_LIMIT 0x1.ffffffffffffcp50
 
-// floor split of p: cell (as a wrapping uint) and fraction.
+// Floor split of p (|p| <= 2^51 - 1, or NaN): cell (as a wrapping uint) and fraction.
+#if TL_COORD_DOUBLE
+inline void _tl_split(coordv p, uintv *cell, realv *f)
+{
+    const coord_t magic = 0x1.8p52;
+    // r from the bits, not as s - M, which relaxed math would fold back to p
+    longv rounded = TL_AS(long, p + magic) - (long)0x4338000000000000l;
+    coordv r = TL_COORD(rounded);
+    intv below = TL_CONVERT(int, r > p);  // 0 or -1 per lane (1 for a scalar)
+    coordv d = p - r;
+    d = TL_SELECT(d, d + (coord_t)1, r > p);
+    uintv low = TL_CONVERT(uint, rounded);
+    *cell = TL_SELECT(low, low - 1u, below);
+    *f = TL_REAL(d);
+}
+#else
 inline void _tl_split(coordv p, uintv *cell, realv *f)
 {
     longv i = TL_CONVERT_SAT(long, p);
     realv d = TL_REAL(p - TL_COORD(i));
-    intv huge = _TL_IMASK(d > (real_t)1 || d < (real_t)-1);
-    intv neg = _TL_IMASK(d < (real_t)0) & ~huge;
+    intv neg = d < (real_t)0;  // float coordinates: real_t is float too
     *cell = TL_SELECT(TL_CONVERT(uint, i), TL_CONVERT(uint, i) - 1u, neg);
-    d = TL_SELECT(d, d + (real_t)1, TL_RMASK(neg));
-    *f = TL_SELECT(d, (realv)((real_t)0), TL_RMASK(huge));
+    *f = TL_SELECT(d, d + (real_t)1, TL_RMASK(neg));
+}
+#endif
+
+// Untiled positions clamped to +-(2^51 - 1) (NaN passes), then split.
+inline void _tl_split_clamped(coordv p, uintv *cell, realv *f)
+{
+    p = TL_SELECT(p, (coordv)_TL_SPLIT_LIMIT, p > (coord_t)_TL_SPLIT_LIMIT);
+    p = TL_SELECT(p, (coordv)(-_TL_SPLIT_LIMIT), p < (coord_t)(-_TL_SPLIT_LIMIT));
+    _tl_split(p, cell, f);
 }
 
 // floor(p) in coordinate precision (exact while |p| < 2^63).
@@ -66,7 +89,7 @@ inline void tl_lattice2(coordv p, coord_t period, uintv *c0, uintv *c1, realv *f
     if (period > (coord_t)0)
         _tl_split_tiled(p, period, c0, f);
     else
-        _tl_split(p, c0, f);
+        _tl_split_clamped(p, c0, f);
     *c1 = _tl_next(*c0, period);
 }
 

@@ -68,6 +68,8 @@ _OFFSET_SALT = 0x68E31DA4
 
 SQRT2 = math.sqrt(2.0)
 
+# Untiled lattice positions are clamped to +-(2**51 - 1) before the split (section 3).
+SPLIT_LIMIT = float(2**51 - 1)
 # Largest |floor(p)| that we convert to int64 directly (int64 holds up to 2**63 - 1).
 _INT64_SAFE = float(2**62)
 
@@ -256,13 +258,15 @@ def lattice(p, period=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     -------
     cell, next : numpy.ndarray
         int64 arrays, ready for hashing (the hash reduces them modulo 2^32). Without a period
-        ``cell = floor(p)`` and ``next = cell + 1``; for ``|p| >= 2**62`` the cell is given
-        already reduced modulo 2^32.
+        ``cell = floor(clamp(p, -L, L))`` (``L = 2**51 - 1``) and ``next = cell + 1``; tiled, for
+        ``|p| >= 2**62`` the cell is given already reduced modulo the period.
     f : numpy.ndarray
         float64 ``p - floor(p)``.
     """
     period = _as_period(period)
     p = np.asarray(p, dtype=np.float64)
+    if period is None:
+        p = np.clip(p, -SPLIT_LIMIT, SPLIT_LIMIT)  # untiled positions are clamped first
     fl = np.floor(p)
     f = p - fl
 
@@ -270,14 +274,9 @@ def lattice(p, period=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     cell = np.empty(flat.shape, dtype=np.int64)
     small = np.abs(flat) < _INT64_SAFE
     cell[small] = flat[small].astype(np.int64)
-    # Huge cells: floor(p) is an exact integer in float64 and fmod/mod of it are exact.
-    # Untiled, the spec saturates floor(p) to the int64 range first (as the kernel's
-    # saturating conversion does): INT64_MAX = 2^63 - 1 is 0xFFFFFFFF modulo 2^32.
-    big_mod = float(2**32) if period is None else float(period)
-    cell[~small] = np.mod(flat[~small], big_mod).astype(np.int64)
-    if period is None:
-        cell[flat >= 2.0**63] = 0xFFFFFFFF
-        cell[flat < -(2.0**63)] = 0
+    # Huge tiled cells: floor(p) is an exact integer in float64 and its mod is exact.
+    if period is not None:
+        cell[~small] = np.mod(flat[~small], float(period)).astype(np.int64)
     cell = cell.reshape(fl.shape)
 
     if period is None:
