@@ -25,10 +25,13 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import statistics
-import time
+import sys
+from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from timing import alternating_medians, median_time
 
 from texlib import filters, resample
 
@@ -237,20 +240,6 @@ def _max_err(result, want):
     return float(np.abs(np.asarray(result, np.float64) - want).max())
 
 
-_BLOCK = 3  # timed calls per turn when texlib and OpenCV alternate
-
-
-def _timed_block(fns, group, count, times):
-    """One untimed call (it absorbs the previous library's spinning threads), then ``count``
-    timed rounds of the group's labels, call by call."""
-    fns[group[0]]()
-    for _ in range(count):
-        for label in group:
-            t0 = time.perf_counter()
-            fns[label]()
-            times[label].append(time.perf_counter() - t0)
-
-
 def run(repeats=15):
     """Time every workload and library; return one dict per row.
 
@@ -261,7 +250,7 @@ def run(repeats=15):
     rows = []
     for name, pixels, reference, fns, comparable in workloads():
         wants = {}
-        errors, times = {}, {label: [] for label in fns}
+        errors = {}
         for label, fn in fns.items():
             result = fn()  # warm-up: builds kernels, fills caches, starts thread pools
             if ndi is not None and label.startswith(comparable):
@@ -272,16 +261,14 @@ def run(repeats=15):
             else:
                 errors[label] = None
             del result
-        ours = [label for label in fns if label.startswith("texlib")]
         cv2_label = next((label for label in fns if label.startswith("cv2")), None)
-        blocks = [ours] + ([[cv2_label]] if cv2_label else [])
-        for _ in range(-(-repeats // _BLOCK)):  # texlib and its cv2 bar, in turns
-            for group in blocks:
-                _timed_block(fns, group, _BLOCK, times)
-        for label in fns:
-            if label not in ours and label != cv2_label:
-                _timed_block(fns, [label], repeats, times)
-        medians = {label: statistics.median(t) for label, t in times.items()}
+        ours = {label: fn for label, fn in fns.items() if label.startswith("texlib")}
+        bar = {cv2_label: fns[cv2_label]} if cv2_label else {}
+        # texlib and its cv2 bar in turns; every other peer in a block of its own
+        medians = alternating_medians([ours, bar] if bar else [ours], repeats=repeats)
+        for label, fn in fns.items():
+            if label not in medians:
+                medians[label] = median_time(fn, repeats=repeats, warmup=1)
         for label in fns:
             ratio = medians[cv2_label] / medians[label] if cv2_label else None
             rows.append(

@@ -5,7 +5,9 @@ Msamples/s end to end into a new NumPy array (median of ``--repeats`` renders af
 warm-up that builds the kernel), the max and RMS error against the float64 NumPy reference
 (``tests/reference``) on a 512x512 tile of the same pixel grid (a region render equals the
 same pixels of the whole, bit for bit), and the same work done by the peers in
-``benchmarks/peers.py`` with 1 and 2 threads, as ratios. A write-only kernel gives the roof,
+``benchmarks/peers.py`` with 1 and 2 threads, as ratios (texlib's float32 renders and the
+peers take turns in short blocks, so that a ratio sees the same machine: this VM drifts up
+to 2x within a minute). A write-only kernel gives the roof,
 and fresh processes measure the cold and warm (PoCL cache) build latency.
 
 Run ``python benchmarks/run.py`` (peers: ``bash benchmarks/setup_peers.sh`` first). It writes
@@ -32,7 +34,7 @@ sys.path[:0] = [str(HERE), str(HERE.parent / "tests")]
 import peers  # noqa: E402
 from reference import noise as ref  # noqa: E402
 from reference import voronoi as vref  # noqa: E402
-from timing import median_time, msamples_per_s  # noqa: E402
+from timing import alternating_medians, median_time, msamples_per_s  # noqa: E402
 
 import texlib as tl  # noqa: E402
 
@@ -199,8 +201,25 @@ def run(args):
         if args.only and w.name not in args.only:
             continue
         entry = {"workload": w.name, "modes": {}, "peers": {}}
+        # texlib's default mode and the peers take turns, so that their ratios see the same
+        # machine (timing.alternating_medians)
+        contenders = {}
+        if w.peer and not args.no_peers:
+            for peer_name, fn in peers.available_peers().get(w.peer, {}).items():
+                for threads in (1, 2):
+                    if fn.max_threads is None or threads <= fn.max_threads:
+                        contenders[f"{peer_name} ({threads}t)"] = lambda fn=fn, t=threads: fn(
+                            shape, scale=SCALE, seed=SEED, threads=t
+                        )
+        ours = {"texlib": lambda w=w: w.field.render(shape, precision=MODES[0])}
+        medians = alternating_medians(
+            [ours] + [{label: fn} for label, fn in contenders.items()], repeats=args.repeats
+        )
         for mode in MODES:
-            seconds = _time_render(w.field, shape, mode, args.repeats)
+            if mode == MODES[0]:
+                seconds = medians["texlib"]
+            else:
+                seconds = _time_render(w.field, shape, mode, args.repeats)
             # into a reused out= array: no allocation or first-touch page faults
             reused = np.empty(shape, np.float32)
             seconds_out = _time_render(w.field, shape, mode, args.repeats, out=reused)
@@ -216,21 +235,9 @@ def run(args):
                 f"max err {max_err:.2e}  rms {rms_err:.2e}",
                 flush=True,
             )
-        if w.peer and not args.no_peers:
-            for peer_name, fn in peers.available_peers().get(w.peer, {}).items():
-                for threads in (1, 2):
-                    if fn.max_threads is not None and threads > fn.max_threads:
-                        continue
-                    seconds = median_time(
-                        lambda fn=fn, t=threads: fn(shape, scale=SCALE, seed=SEED, threads=t),
-                        repeats=args.repeats,
-                        warmup=1,
-                    )
-                    entry["peers"][f"{peer_name} ({threads}t)"] = msamples_per_s(n, seconds)
-                    print(
-                        f"{'':16s} {peer_name} {threads}t {msamples_per_s(n, seconds):9.1f} Ms/s",
-                        flush=True,
-                    )
+        for label in contenders:
+            entry["peers"][label] = msamples_per_s(n, medians[label])
+            print(f"{'':16s} {label} {entry['peers'][label]:9.1f} Ms/s", flush=True)
         rows.append(entry)
     latency = None if args.no_build_latency else build_latency()
     wants_voronoi = not args.only or any("voronoi" in name for name in args.only)

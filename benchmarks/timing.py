@@ -26,6 +26,36 @@ def median_time(fn: Callable[[], Any], *, repeats: int = 7, warmup: int = 1) -> 
     return statistics.median(times)
 
 
+def alternating_medians(
+    groups: list[dict[str, Callable[[], Any]]], *, repeats: int = 7, block: int = 3
+) -> dict[str, float]:
+    """Median wall time (seconds) of every function of ``groups``, measured in turns.
+
+    The groups take turns, ``block`` timed rounds each, until every function has
+    ``repeats`` timings; within a group the functions run call by call. Each turn starts
+    with an untimed call of the group's first function, which absorbs whatever the previous
+    group left running (OpenCV's spinning thread pool steals the cores for a while after a
+    call). Taking turns lets two libraries' ratio see the same machine: this shared VM
+    drifts up to 2x within a minute, so timing one library's block after the other's
+    measured the same code at 0.40x and 0.81x of its peer in two runs.
+    """
+    if repeats < 1 or block < 1:
+        raise ValueError("repeats and block must be >= 1")
+    times: dict[str, list[float]] = {label: [] for group in groups for label in group}
+    for group in groups:  # warm-up: builds, caches, thread pools
+        for fn in group.values():
+            fn()
+    for _ in range(-(-repeats // block)):
+        for group in groups:
+            next(iter(group.values()))()
+            for _ in range(block):
+                for label, fn in group.items():
+                    t0 = time.perf_counter()
+                    fn()
+                    times[label].append(time.perf_counter() - t0)
+    return {label: statistics.median(t) for label, t in times.items()}
+
+
 def msamples_per_s(n_samples: int, seconds: float) -> float:
     """Throughput in millions of samples per second."""
     return n_samples / seconds / 1e6
