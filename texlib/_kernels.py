@@ -136,10 +136,26 @@ def build_program(context, source: str, options=(), *, origin="<generated>"):
         return program
 
 
+def _declare_arg_types(kernel, args):
+    """Declare the kernel's scalar argument types from the NumPy scalars passed (once per
+    kernel object and signature): pyopencl converts an undeclared scalar in ~12 us a call on
+    PoCL (measured), a declared one is packed by ``struct``. Arguments other than buffers
+    and NumPy scalars (e.g. a Python number) leave the declaration as it is."""
+    signature = tuple(
+        None if isinstance(a, cl.MemoryObjectHolder) else getattr(a, "dtype", False)
+        for a in args
+    )
+    if False in signature or getattr(kernel, "_tl_signature", None) == signature:
+        return
+    kernel.set_arg_types(list(signature))
+    kernel._tl_signature = signature
+
+
 def launch(queue, kernel, global_size, *args, local_size=None, wait=True):
     """Enqueue ``kernel`` over ``global_size`` work-items (rounded up to a multiple of
     ``local_size`` when one is given: every kernel guards its own bounds) and, by default,
     wait for it. Returns the event."""
+    _declare_arg_types(kernel, args)
     if local_size is not None:
         global_size = tuple(-(-g // n) * n for g, n in zip(global_size, local_size, strict=True))
     event = kernel(queue, tuple(int(g) for g in global_size), local_size, *args)

@@ -23,7 +23,6 @@ import functools
 from dataclasses import dataclass
 
 import numpy as np
-import pyopencl as cl
 
 from ._buffers import OutputBuffer, aligned_empty
 from ._device import context_facts, get_queue
@@ -225,20 +224,7 @@ def _enqueue_resize(queue, in_buf, in_shape, out_buf, out_shape, ty, tx, cval, w
             np.int32(ix.shape[1]),
             work.type(cval),
         ]
-    _launch_typed(queue, kernel, grid, out_buf, *head, *src, *args, local_size=local)
-
-
-def _launch_typed(queue, kernel, grid, *args, local_size):
-    """:func:`launch` (without waiting) with the kernel's scalar argument types declared
-    first, from the NumPy scalars passed (every scalar must be one): pyopencl converts an
-    undeclared scalar in ~12 us a call on PoCL (measured), a declared one is packed by
-    ``struct``. The kernel objects are per context and used only here."""
-    if not getattr(kernel, "_tl_arg_types_set", False):
-        kernel.set_arg_types(
-            [None if isinstance(a, cl.MemoryObjectHolder) else a.dtype for a in args]
-        )
-        kernel._tl_arg_types_set = True
-    return launch(queue, kernel, grid, *args, local_size=local_size, wait=False)
+    launch(queue, kernel, grid, out_buf, *head, *src, *args, local_size=local, wait=False)
 
 
 def _to_layout(planes, channels, dtype):
@@ -520,7 +506,7 @@ def sample_bilinear(image, u, v, *, mode="wrap", cval=0.0, ctx=None):
     ]
     ctxt = queue.context
     with OutputBuffer(queue, out) as buf:
-        _launch_typed(
+        launch(
             queue,
             kernel,
             (max(n, 1),),
@@ -535,6 +521,7 @@ def sample_bilinear(image, u, v, *, mode="wrap", cval=0.0, ctx=None):
             np.int32(mode),
             np.float32(cval),
             local_size=facts.points_local_size,
+            wait=False,
         )
     result = out[:n].reshape(shape + ((channels,) if image.ndim == 3 else ()))
     return result
