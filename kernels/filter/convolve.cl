@@ -42,46 +42,39 @@ __kernel void correlate_grid(__global real_t *out, const int out_rows, const int
                              const int rx0, const int nx, const int mode, const real_t cval,
                              const int tile_rows, __local real_t *stage, __local real_t *mid)
 {
-    const int lx = get_local_id(0), ly = get_local_id(1);
-    const int gxn = get_local_size(0), gyn = get_local_size(1);
-    const int tw = gxn * TL_W;
-    const int r0 = get_group_id(1) * tile_rows, c0 = get_group_id(0) * tw;
     const long plane = get_global_id(2);
     src += plane * rows * cols;
     out += plane * out_rows * out_cols;
-    const int scols = tw + nx - 1;
-    const int pitch = TL_PITCH(scols);
-    const int sy0 = r0 + oy - ry0, sx0 = c0 + ox - rx0;
-    tl_filter_stage(stage, pitch, tile_rows + ny - 1, scols, src, rows, cols, sy0, sx0, mode,
-                    cval, ly * gxn + lx, gxn * gyn);
+    const tl_filter_tile t = tl_filter_stage_tile(stage, src, rows, cols, oy - ry0, ox - rx0,
+                                                  tile_rows, ny - 1, nx - 1, mode, cval);
     barrier(CLK_LOCAL_MEM_FENCE);
 
-    const int strips = pitch / TL_W;
-    const int fix_cval = mode == TL_BORDER_CONSTANT && (sx0 < 0 || sx0 + scols > cols);
-    for (int s = lx; s < strips; s += gxn) {
-        for (int r = ly; r < tile_rows; r += gyn) {
-            __local const real_t *p = stage + r * pitch + s * TL_W;
+    const int strips = t.pitch / TL_W;
+    const int fix_cval = mode == TL_BORDER_CONSTANT && (t.sx0 < 0 || t.sx0 + t.scols > cols);
+    for (int s = t.lx; s < strips; s += t.gx) {
+        for (int r = t.ly; r < tile_rows; r += t.gy) {
+            __local const real_t *p = stage + r * t.pitch + s * TL_W;
             realv acc = wy[0] * TL_VLOAD_L(p);
             for (int k = 1; k < ny; ++k)
-                acc += wy[k] * TL_VLOAD_L(p + k * pitch);
+                acc += wy[k] * TL_VLOAD_L(p + k * t.pitch);
             if (fix_cval) {
-                const intv x = sx0 + s * TL_W + TL_IOTA;
+                const intv x = t.sx0 + s * TL_W + TL_IOTA;
                 acc = TL_SELECT(acc, (realv)cval, TL_RMASK(x < 0 || x >= cols));
             }
-            TL_VSTORE_L(acc, mid + r * pitch + s * TL_W);
+            TL_VSTORE_L(acc, mid + r * t.pitch + s * TL_W);
         }
     }
     barrier(CLK_LOCAL_MEM_FENCE);
 
-    const int c = c0 + lx * TL_W;
+    const int c = t.c0 + t.lx * TL_W;
     if (c >= out_cols)
         return;
-    for (int r = ly; r < tile_rows && r0 + r < out_rows; r += gyn) {
-        __local const real_t *p = mid + r * pitch + lx * TL_W;
+    for (int r = t.ly; r < tile_rows && t.r0 + r < out_rows; r += t.gy) {
+        __local const real_t *p = mid + r * t.pitch + t.lx * TL_W;
         realv acc = wx[0] * TL_VLOAD_L(p);
         for (int k = 1; k < nx; ++k)
             acc += wx[k] * TL_VLOAD_L(p + k);
-        tl_filter_store(out + (long)(r0 + r) * out_cols + c, out_cols - c, acc);
+        tl_filter_store(out + (long)(t.r0 + r) * out_cols + c, out_cols - c, acc);
     }
 }
 

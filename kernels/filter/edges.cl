@@ -1,8 +1,8 @@
 // filter/edges.cl -- edge detection (digest section 3: "filtering (... edge detection ...)"):
 // Sobel derivatives and magnitude, and the 5-point Laplacian, as scipy.ndimage defines them.
 //
-//   sobel axis 0:  d(y, x) = in(y + 1, x) - in(y - 1, x);    out = 2 d(y, x) + (d(y, x+1) + d(y, x-1))
-//   sobel axis 1:  d(y, x) = in(y, x + 1) - in(y, x - 1);    out = 2 d(y, x) + (d(y+1, x) + d(y-1, x))
+//   sobel axis 0:  d(y, x) = in(y + 1, x) - in(y - 1, x);  out = 2 d(y, x) + (d(y, x+1) + d(y, x-1))
+//   sobel axis 1:  d(y, x) = in(y, x + 1) - in(y, x - 1);  out = 2 d(y, x) + (d(y+1, x) + d(y-1, x))
 //   magnitude:     sqrt(sobel0^2 + sobel1^2)  (numpy.hypot of scipy's two derivatives)
 //   laplace:       (in(y-1, x) + in(y+1, x) - 2 in) + (in(y, x-1) + in(y, x+1) - 2 in)
 // Unnormalised weights ([1, 2, 1] x [-1, 0, 1]: a slope-1 ramp gives 8, like scipy and
@@ -30,34 +30,27 @@ __kernel void edges_grid(__global real_t *out, const int out_rows, const int out
                          const int oy, const int ox, const int op, const int mode,
                          const real_t cval, const int tile_rows, __local real_t *stage)
 {
-    const int lx = get_local_id(0), ly = get_local_id(1);
-    const int gxn = get_local_size(0), gyn = get_local_size(1);
-    const int tw = gxn * TL_W;
-    const int r0 = get_group_id(1) * tile_rows, c0 = get_group_id(0) * tw;
     const long plane = get_global_id(2);
     src += plane * rows * cols;
     out += plane * out_rows * out_cols;
-    const int scols = tw + 2;
-    const int pitch = TL_PITCH(scols);
-    const int sy0 = r0 + oy - 1, sx0 = c0 + ox - 1;
-    tl_filter_stage(stage, pitch, tile_rows + 2, scols, src, rows, cols, sy0, sx0, mode, cval,
-                    ly * gxn + lx, gxn * gyn);
+    const tl_filter_tile t =
+        tl_filter_stage_tile(stage, src, rows, cols, oy - 1, ox - 1, tile_rows, 2, 2, mode, cval);
     barrier(CLK_LOCAL_MEM_FENCE);
 
-    const int c = c0 + lx * TL_W;
+    const int c = t.c0 + t.lx * TL_W;
     if (c >= out_cols)
         return;
     const int is_const = mode == TL_BORDER_CONSTANT;
     // Columns x - 1 and x + 1 of each lane outside the plane (constant mode only).
-    const intv xin = sx0 + lx * TL_W + TL_IOTA;
+    const intv xin = t.sx0 + t.lx * TL_W + TL_IOTA;
     const rmaskv left_out = TL_RMASK(xin < 0 || xin >= cols);
     const rmaskv right_out = TL_RMASK(xin + 2 < 0 || xin + 2 >= cols);
-    for (int r = ly; r < tile_rows && r0 + r < out_rows; r += gyn) {
-        __local const real_t *p = stage + r * pitch + lx * TL_W;
+    for (int r = t.ly; r < tile_rows && t.r0 + r < out_rows; r += t.gy) {
+        __local const real_t *p = stage + r * t.pitch + t.lx * TL_W;
         const realv a01 = TL_VLOAD_L(p + 1);
-        const realv a10 = TL_VLOAD_L(p + pitch), a11 = TL_VLOAD_L(p + pitch + 1);
-        const realv a12 = TL_VLOAD_L(p + pitch + 2);
-        const realv a21 = TL_VLOAD_L(p + 2 * pitch + 1);
+        const realv a10 = TL_VLOAD_L(p + t.pitch), a11 = TL_VLOAD_L(p + t.pitch + 1);
+        const realv a12 = TL_VLOAD_L(p + t.pitch + 2);
+        const realv a21 = TL_VLOAD_L(p + 2 * t.pitch + 1);
         realv v;
         if (op == TL_EDGE_LAPLACE) {
             const realv l0 = (a21 + a01) - (real_t)2 * a11;
@@ -65,7 +58,7 @@ __kernel void edges_grid(__global real_t *out, const int out_rows, const int out
             v = l0 + l1;
         } else {
             const realv a00 = TL_VLOAD_L(p), a02 = TL_VLOAD_L(p + 2);
-            const realv a20 = TL_VLOAD_L(p + 2 * pitch), a22 = TL_VLOAD_L(p + 2 * pitch + 2);
+            const realv a20 = TL_VLOAD_L(p + 2 * t.pitch), a22 = TL_VLOAD_L(p + 2 * t.pitch + 2);
             realv s0 = (realv)0, s1 = (realv)0;
             if (op != TL_EDGE_SOBEL1) {
                 realv dl = a20 - a00, dr = a22 - a02;
@@ -78,7 +71,7 @@ __kernel void edges_grid(__global real_t *out, const int out_rows, const int out
             if (op != TL_EDGE_SOBEL0) {
                 realv du = a02 - a00, dd = a22 - a20;
                 if (is_const) {
-                    const int up = sy0 + r, down = sy0 + r + 2;
+                    const int up = t.sy0 + r, down = t.sy0 + r + 2;
                     du = (up < 0 || up >= rows) ? (realv)cval : du;
                     dd = (down < 0 || down >= rows) ? (realv)cval : dd;
                 }
@@ -88,6 +81,6 @@ __kernel void edges_grid(__global real_t *out, const int out_rows, const int out
                 : op == TL_EDGE_SOBEL1 ? s1
                                        : sqrt(s0 * s0 + s1 * s1);
         }
-        tl_filter_store(out + (long)(r0 + r) * out_cols + c, out_cols - c, v);
+        tl_filter_store(out + (long)(t.r0 + r) * out_cols + c, out_cols - c, v);
     }
 }

@@ -51,24 +51,19 @@ _tl_median_tile(__global real_t *out, const int out_rows, const int out_cols,
                 const int ox, const int ky, const int kx, const int mode, const real_t cval,
                 const int tile_rows, __local real_t *stage)
 {
-    const int lx = get_local_id(0), ly = get_local_id(1);
-    const int gxn = get_local_size(0), gyn = get_local_size(1);
-    const int tw = gxn * TL_W;
-    const int r0 = get_group_id(1) * tile_rows, c0 = get_group_id(0) * tw;
     const long plane = get_global_id(2);
     src += plane * rows * cols;
     out += plane * out_rows * out_cols;
-    const int scols = tw + kx - 1;
-    const int pitch = TL_PITCH(scols);
-    tl_filter_stage(stage, pitch, tile_rows + ky - 1, scols, src, rows, cols,
-                    r0 + oy - ky / 2, c0 + ox - kx / 2, mode, cval, ly * gxn + lx, gxn * gyn);
+    const tl_filter_tile t = tl_filter_stage_tile(stage, src, rows, cols, oy - ky / 2,
+                                                  ox - kx / 2, tile_rows, ky - 1, kx - 1, mode,
+                                                  cval);
     barrier(CLK_LOCAL_MEM_FENCE);
-    const int c = c0 + lx * TL_W;
+    const int c = t.c0 + t.lx * TL_W;
     if (c >= out_cols)
         return;
-    for (int r = ly; r < tile_rows && r0 + r < out_rows; r += gyn) {
-        const realv v = _tl_median_window(stage + r * pitch + lx * TL_W, pitch, ky, kx);
-        tl_filter_store(out + (long)(r0 + r) * out_cols + c, out_cols - c, v);
+    for (int r = t.ly; r < tile_rows && t.r0 + r < out_rows; r += t.gy) {
+        const realv v = _tl_median_window(stage + r * t.pitch + t.lx * TL_W, t.pitch, ky, kx);
+        tl_filter_store(out + (long)(t.r0 + r) * out_cols + c, out_cols - c, v);
     }
 }
 

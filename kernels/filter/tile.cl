@@ -73,6 +73,43 @@ inline void tl_filter_stage(__local real_t *dst, const int dp, const int srows, 
     }
 }
 
+// Where a work-group's tile lies: tile_rows x (local size 0 * TL_W) outputs from (r0, c0),
+// computed from the staged block of input rows [sy0, ...) and columns [sx0, sx0 + scols)
+// with row pitch `pitch`.
+typedef struct {
+    int lx, ly;     // local id (lx: the strip of TL_W outputs)
+    int gx, gy;     // local size
+    int r0, c0;     // the tile's first output row and column
+    int scols;      // staged columns: the tile's width plus halo_cols
+    int pitch;      // TL_PITCH(scols)
+    int sy0, sx0;   // input position of the staged block's first pixel
+} tl_filter_tile;
+
+// Stage this work-group's tile of `src` (one plane, rows x cols): tile_rows + halo_rows rows
+// and tile width + halo_cols columns, starting at output position + (dy, dx) (dy, dx <= 0:
+// the input offset of the filter's first tap). The caller puts a barrier after it.
+inline tl_filter_tile tl_filter_stage_tile(__local real_t *stage, __global const real_t *src,
+                                           const int rows, const int cols, const int dy,
+                                           const int dx, const int tile_rows,
+                                           const int halo_rows, const int halo_cols,
+                                           const int mode, const real_t cval)
+{
+    tl_filter_tile t;
+    t.lx = get_local_id(0);
+    t.ly = get_local_id(1);
+    t.gx = get_local_size(0);
+    t.gy = get_local_size(1);
+    t.r0 = get_group_id(1) * tile_rows;
+    t.c0 = get_group_id(0) * t.gx * TL_W;
+    t.scols = t.gx * TL_W + halo_cols;
+    t.pitch = TL_PITCH(t.scols);
+    t.sy0 = t.r0 + dy;
+    t.sx0 = t.c0 + dx;
+    tl_filter_stage(stage, t.pitch, tile_rows + halo_rows, t.scols, src, rows, cols, t.sy0,
+                    t.sx0, mode, cval, t.ly * t.gx + t.lx, t.gx * t.gy);
+    return t;
+}
+
 // Store the TL_W values of v at out[0 .. valid-1] (valid <= TL_W): one vector store when
 // the strip is whole, element by element at a ragged right edge.
 inline void tl_filter_store(__global real_t *out, const int valid, const realv v)
