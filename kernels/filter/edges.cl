@@ -1,8 +1,8 @@
 // filter/edges.cl -- edge detection (digest section 3: "filtering (... edge detection ...)"):
 // Sobel derivatives and magnitude, and the 5-point Laplacian, as scipy.ndimage defines them.
 //
-//   sobel axis 0:  d(y, x) = in(y + 1, x) - in(y - 1, x);  out = 2 d(y, x) + (d(y, x+1) + d(y, x-1))
-//   sobel axis 1:  d(y, x) = in(y, x + 1) - in(y, x - 1);  out = 2 d(y, x) + (d(y+1, x) + d(y-1, x))
+//   sobel axis 0: d(y, x) = in(y + 1, x) - in(y - 1, x); out = 2 d(y, x) + (d(y, x+1) + d(y, x-1))
+//   sobel axis 1: d(y, x) = in(y, x + 1) - in(y, x - 1); out = 2 d(y, x) + (d(y+1, x) + d(y-1, x))
 //   magnitude:     sqrt(sobel0^2 + sobel1^2)  (numpy.hypot of scipy's two derivatives)
 //   laplace:       (in(y-1, x) + in(y+1, x) - 2 in) + (in(y, x-1) + in(y, x+1) - 2 in)
 // Unnormalised weights ([1, 2, 1] x [-1, 0, 1]: a slope-1 ramp gives 8, like scipy and
