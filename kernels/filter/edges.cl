@@ -3,8 +3,8 @@
 //
 //   sobel axis 0: d(y, x) = in(y + 1, x) - in(y - 1, x); out = 2 d(y, x) + (d(y, x+1) + d(y, x-1))
 //   sobel axis 1: d(y, x) = in(y, x + 1) - in(y, x - 1); out = 2 d(y, x) + (d(y+1, x) + d(y-1, x))
-//   magnitude:     sqrt(sobel0^2 + sobel1^2)  (numpy.hypot of scipy's two derivatives)
-//   laplace:       (in(y-1, x) + in(y+1, x) - 2 in) + (in(y, x-1) + in(y, x+1) - 2 in)
+//   magnitude:    sqrt(sobel0^2 + sobel1^2)  (numpy.hypot of scipy's two derivatives)
+//   laplace:      (in(y-1, x) + in(y+1, x) - 2 in) + (in(y, x-1) + in(y, x+1) - 2 in)
 // Unnormalised weights ([1, 2, 1] x [-1, 0, 1]: a slope-1 ramp gives 8, like scipy and
 // cv2.Sobel). The centre tap of the derivative is skipped, as scipy's antisymmetric
 // correlate1d does, so a NaN there does not reach its own derivative. Borders: `mode`
