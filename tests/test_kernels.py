@@ -62,6 +62,26 @@ def test_programs_are_memoised_per_context():
     assert _kernels.build_program(other, src) is not first
 
 
+def test_launch_declares_scalar_types_and_still_takes_python_numbers():
+    ctx = _device.default_context()
+    queue = cl.CommandQueue(ctx)
+    src = "__kernel void axpb(__global float *o, const float a, const int b) {o[0] = a + b;}"
+    kernel = cl.Kernel(_kernels.build_program(ctx, src), "axpb")
+    out = np.zeros(1, np.float32)
+    buf = cl.Buffer(ctx, cl.mem_flags.WRITE_ONLY, out.nbytes)
+
+    def run(*scalars):
+        _kernels.launch(queue, kernel, (1,), buf, *scalars)
+        cl.enqueue_copy(queue, out, buf)
+        return float(out[0])
+
+    assert run(np.float32(1.5), np.int32(2)) == 3.5
+    assert kernel._tl_signature == (None, np.dtype(np.float32), np.dtype(np.int32))
+    assert run(np.float32(-1.0), np.int32(7)) == 6.0
+    assert run(0.25, 3) == 3.25  # plain numbers: packed by the declared types
+    assert run(np.float32(2.0), np.int32(-4)) == -2.0
+
+
 def test_render_on_an_explicit_context_and_queue():
     ctx = cl.Context(_device.default_context().devices)
     queue = cl.CommandQueue(ctx)
