@@ -150,6 +150,11 @@ def test_float_coordinate_fallback_without_fp64(monkeypatch):
         "fbm", "perlin", (32, 32), scale=8.0, seed=3, octaves=4, lacunarity=2.0, gain=0.5
     )
     assert abs(got - want).max() < 2e-5
+    # positions beyond the split limit clamp to the same cells as with double coordinates
+    xs = np.array([2.0**51, -(2.0**51), 2.0**70, -(2.0**70), np.inf, -np.inf])
+    ys = np.full_like(xs, 3.0)
+    white = tl.white_noise(scale=1, seed=2)
+    np.testing.assert_array_equal(white.sample(xs, ys), ref.white2(xs, ys, 2).astype(np.float32))
     assert "#define TL_COORD_DOUBLE 0" in tl.show_source(tl.perlin())
     with pytest.raises(ValueError, match="fp64"):
         tl.perlin().render((4, 4), precision="float64")

@@ -374,8 +374,19 @@ def test_bad_interp_at_and_base():
 
 
 def test_positions_beyond_the_split_limit_clamp_like_the_reference():
-    xs = np.array([2.0**70, -(2.0**70), 1e300, -1e300, 2.0**62 + 2**40])
+    limit = 2.0**51 - 1
+    far = [2.0**70, -(2.0**70), 1e300, -1e300, 2.0**62 + 2**40, np.inf, -np.inf]
+    xs = np.array([*far, limit, -limit, limit - 0.5, 2.0**51, -(2.0**51), 2.0**50 + 0.75])
     ys = np.full_like(xs, 3.0)
+    # tiled positions beyond the supported 2^53 stay in range (their cells are unspecified)
+    tiled = tl.perlin(scale=7, seed=2, tileable=True)
+    for precision in ("float32", "float64"):
+        far = tiled.sample(np.array([-(2.0**66), 1e20, 1e300]), 0.3, precision=precision)
+        assert (np.abs(far) <= 1).all()
+    # NaN: the interpolating noises give NaN, a cell hash takes cell 0
+    assert np.isnan(tl.perlin(seed=2).sample(np.nan, 3.0))
+    white = tl.white_noise(scale=1, seed=2)
+    assert white.sample(np.nan, 3.0) == np.float32(ref.white2(0.0, 3.0, 2))
     for field, want in [
         (tl.value_noise(scale=1, seed=2), ref.value2(xs, ys, 2)),
         (tl.white_noise(scale=1, seed=2), ref.white2(xs, ys, 2)),

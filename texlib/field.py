@@ -235,7 +235,11 @@ class Field:
         -------
         numpy.ndarray of float32
             The broadcast shape of ``x`` and ``y`` (plus a trailing channel axis for
-            multi-channel fields). Non-finite coordinates give NaN.
+            multi-channel fields). NaN coordinates give NaN wherever a value depends on the
+            position within a lattice cell (the noises' interpolation, Voronoi distances);
+            cell hashes (white noise, Voronoi cell_value and cell_id) take cell 0. Infinite
+            ones clamp like any lattice position beyond 2**51 - 1
+            (``docs/noise_spec.md`` section 3).
         """
         xs, ys = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(y, np.float64))
         shape = xs.shape

@@ -52,12 +52,21 @@ inline void _tl_split(coordv p, uintv *cell, realv *f)
 }
 #endif
 
-// Untiled positions clamped to +-(2^51 - 1) (NaN passes), then split.
+// Positions clamped to +-(2^51 - 1) (NaN passes), then split.
 inline void _tl_split_clamped(coordv p, uintv *cell, realv *f)
 {
+#if TL_COORD_DOUBLE
     p = TL_SELECT(p, (coordv)_TL_SPLIT_LIMIT, p > (coord_t)_TL_SPLIT_LIMIT);
     p = TL_SELECT(p, (coordv)(-_TL_SPLIT_LIMIT), p < (coord_t)(-_TL_SPLIT_LIMIT));
     _tl_split(p, cell, f);
+#else
+    // 2^51 - 1 is no float: lanes beyond 2^51 (floats have nothing between 2^51 - 1 and 2^51)
+    // take the limit's cell, (2^51 - 1) mod 2^32 = 0xFFFFFFFF, or (1 - 2^51) mod 2^32 = 1
+    intv high = p >= 0x1p51f, low = p <= -0x1p51f;
+    _tl_split(TL_SELECT(p, (coordv)0.0f, high | low), cell, f);
+    *cell = TL_SELECT(*cell, (uintv)0xFFFFFFFFu, high);
+    *cell = TL_SELECT(*cell, (uintv)1u, low);
+#endif
 }
 
 // floor(p) in coordinate precision (exact while |p| < 2^63).
@@ -71,7 +80,9 @@ inline coordv tl_floor_coord(coordv p)
 inline void _tl_split_tiled(coordv p, coord_t period, uintv *cell, realv *f)
 {
     coordv q = TL_COORD(TL_CONVERT_SAT(long, p / period));
-    _tl_split(p - period * q, cell, f);
+    // clamped: beyond the supported |p| < 2^53 the quotient may saturate, and the reduced
+    // position must still split to a fraction in [0, 1)
+    _tl_split_clamped(p - period * q, cell, f);
     // the reduced position lies in (-period, period): negative cells move up one period
     uint per = (uint)period;
     *cell = TL_SELECT(*cell, *cell + per, TL_AS(int, *cell) < 0);

@@ -275,8 +275,11 @@ def lattice(p, period=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     small = np.abs(flat) < _INT64_SAFE
     cell[small] = flat[small].astype(np.int64)
     # Huge tiled cells: floor(p) is an exact integer in float64 and its mod is exact.
+    # NaN (the only untiled value left here) takes cell 0, as in the kernel's split.
+    huge = flat[~small]
     if period is not None:
-        cell[~small] = np.mod(flat[~small], float(period)).astype(np.int64)
+        huge = np.where(np.isnan(huge), 0.0, np.mod(huge, float(period)))
+    cell[~small] = np.where(np.isnan(huge), 0.0, huge).astype(np.int64)
     cell = cell.reshape(fl.shape)
 
     if period is None:
