@@ -187,6 +187,20 @@ def test_polygonal_metric_edges_match_brute_force(metric, jitter):
     assert_allclose(got, want, rtol=0, atol=ATOL)
 
 
+def test_manhattan_ties_are_decided_exactly_at_any_jitter():
+    # near diagonal pairs that tie in exact arithmetic but whose rounded positions differ
+    # (u_k - u_1 = v_k - v_1 at jitter 0.95): the tie wedges must not be lost to rounding
+    xs = np.array([175.91, 175.91, 104.494, 104.495, 104.496, 175.9105082635044, 175.944876])
+    ys = np.array([31.999, 32.0, -325.755, -325.755, -325.755, 31.873225704057521, 32.2662])
+    field = tl.voronoi(seed=17, jitter=0.95, metric="manhattan", output="edge")
+    want = vref.voronoi(xs, ys, 17, jitter=0.95, metric="manhattan", output="edge")
+    assert_allclose(field.sample(xs, ys), want, rtol=0, atol=ATOL)
+    assert_allclose(field.sample(xs, ys, precision="float64"), want, rtol=0, atol=1e-7)
+    # 1-Lipschitz across the lattice line y = 32 (the lost wedge made it jump by 0.029)
+    step = abs(ys[1] - ys[0])
+    assert abs(float(field.sample(xs[1], ys[1])) - float(field.sample(xs[0], ys[0]))) <= step
+
+
 def _norm(metric, dx, dy):
     if metric == "manhattan":
         return np.abs(dx) + np.abs(dy)

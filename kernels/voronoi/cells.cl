@@ -218,8 +218,9 @@ inline void _tl_vor_ring(const _tl_vor_point *q, _tl_vor_best *best, int r, int 
 // never less than to the ray's start (a segment end) otherwise. When dy = 0 the two sites tie
 // on two whole wedges |y| >= max(|x|, |x - dx|), bounded by both mirror images of the rays:
 // both are taken, and points inside a wedge are at distance 0 (tested geometrically: their
-// two float distances may round apart).
-inline realv _tl_vor_edge_linf(realv px, realv py, realv dx, realv dy)
+// two float distances may round apart). `flat` says whether the smaller component of d is 0
+// in exact arithmetic (the caller decides it exactly; rounded positions may miss it).
+inline realv _tl_vor_edge_linf(realv px, realv py, realv dx, realv dy, rmaskv flat)
 {
     rmaskv swap = TL_FABS(dy) > TL_FABS(dx);
     realv t = px;
@@ -231,7 +232,7 @@ inline realv _tl_vor_edge_linf(realv px, realv py, realv dx, realv dy)
     px = TL_SELECT(px, -px, dx < (real_t)0);
     py = TL_SELECT(py, -py, dy < (real_t)0);
     dx = TL_FABS(dx);
-    dy = TL_FABS(dy);
+    dy = TL_SELECT(TL_FABS(dy), (realv)((real_t)0), flat);
     const realv inf = (realv)((real_t)INFINITY);
     realv h = (real_t)0.5 * dx;
     realv off = TL_FMAX(TL_FMAX(dy - h - py, py - h), (realv)((real_t)0));
@@ -239,7 +240,6 @@ inline realv _tl_vor_edge_linf(realv px, realv py, realv dx, realv dy)
     realv s = px + py, m = px - py;
     dist = TL_FMIN(dist, TL_SELECT(inf, (real_t)0.5 * TL_FABS(s - dx), py > px));
     dist = TL_FMIN(dist, TL_SELECT(inf, (real_t)0.5 * TL_FABS(s - dy), m > dx - dy));
-    rmaskv flat = dy == (real_t)0;
     dist = TL_FMIN(dist, TL_SELECT(inf, (real_t)0.5 * TL_FABS(m - dx), flat && -py > px));
     dist = TL_FMIN(dist, TL_SELECT(inf, (real_t)0.5 * TL_FABS(m), flat && s > dx));
     rmaskv wedge = flat && TL_FABS(py) >= TL_FMAX(TL_FABS(px), TL_FABS(px - dx));
@@ -251,13 +251,42 @@ inline realv _tl_vor_edge_linf(realv px, realv py, realv dx, realv dy)
 // is a line, (|p - s_k|^2 - |p - s_1|^2) / (2 |s_k - s_1|) away. Manhattan: u = x + y,
 // v = x - y maps L1 isometrically onto L-infinity (|x| + |y| = max(|u|, |v|)).
 inline realv _tl_vor_edge_distance(realv px, realv py, realv dx, realv dy, realv key_k,
-                                   realv key_1, int metric)
+                                   realv key_1, int metric, rmaskv flat)
 {
     if (metric == TL_VORONOI_EUCLIDEAN)
         return (key_k - key_1) / ((real_t)2 * sqrt(dx * dx + dy * dy));
     if (metric == TL_VORONOI_MANHATTAN)
-        return _tl_vor_edge_linf(px + py, px - py, dx + dy, dx - dy);
-    return _tl_vor_edge_linf(px, py, dx, dy);
+        return _tl_vor_edge_linf(px + py, px - py, dx + dy, dx - dy, flat);
+    return _tl_vor_edge_linf(px, py, dx, dy, flat);
+}
+
+#if TL_COORD_DOUBLE && !TL_REAL_DOUBLE
+#define _TL_VOR_RMASK_OF_COORD(m) TL_CONVERT(int, m)
+#else
+#define _TL_VOR_RMASK_OF_COORD(m) (m)
+#endif
+
+// Whether the chebyshev (or, for manhattan, the rotated) offset d = s_k - s_1 has a zero
+// component in exact arithmetic: the tie wedges exist exactly then. Chebyshev: dx = 0 only
+// for a site in the same column with the same hash offset, and both then round alike, so the
+// float test is exact. Manhattan: |dx| = |dy| with dx = da + j du / 2^16 (da the cell offset,
+// du the 16-bit hash offset), decided as n 2^16 + j m = 0 (n = da +- db, m = du +- dv) in
+// coordinate precision, where one rounding never turns 0 into anything else. Only a
+// nonzero |dx| - |dy| below that rounding (1e-16 cells with double coordinates, 1e-7 with
+// float ones) could pass for a tie. Rounded site positions missed ties at non-dyadic jitter
+// (the edge jumped by up to 0.03 cells across a lattice line, caught in review).
+inline rmaskv _tl_vor_flat(const _tl_vor_point *q, const _tl_vor_best *best, int a, int b,
+                           uintv h, realv ex, realv ey, int metric)
+{
+    if (metric != TL_VORONOI_MANHATTAN)
+        return ex == (real_t)0 || ey == (real_t)0;
+    intv da = (intv)a - best->a1, db = (intv)b - best->b1;
+    intv du = TL_AS(int, h & 0xFFFFu) - TL_AS(int, best->h1 & 0xFFFFu);
+    intv dv = TL_AS(int, h >> 16) - TL_AS(int, best->h1 >> 16);
+    coordv j = (coordv)((coord_t)q->jitter);
+    coordv along = TL_COORD(da + db) * (coord_t)65536 + j * TL_COORD(du + dv);
+    coordv across = TL_COORD(da - db) * (coord_t)65536 + j * TL_COORD(du - dv);
+    return _TL_VOR_RMASK_OF_COORD(along == (coord_t)0 || across == (coord_t)0);
 }
 
 // Edge pass: the smallest distance from p to the region of the nearest site and another
@@ -271,9 +300,10 @@ inline void _tl_vor_edge_ring(const _tl_vor_point *q, const _tl_vor_best *best, 
         _tl_vor_site(q, a, b, &sx, &sy, &h);
         rmaskv other = TL_RMASK((intv)(64 * b + a) != best->t1);
         realv key = _tl_vor_key(sx - q->fx, sy - q->fy, metric, (real_t)1);
-        realv bis = _tl_vor_edge_distance(q->fx - best->s1x, q->fy - best->s1y,
-                                          sx - best->s1x, sy - best->s1y, key, best->k1,
-                                          metric);
+        realv ex = sx - best->s1x, ey = sy - best->s1y;
+        realv bis = _tl_vor_edge_distance(q->fx - best->s1x, q->fy - best->s1y, ex, ey, key,
+                                          best->k1, metric,
+                                          _tl_vor_flat(q, best, a, b, h, ex, ey, metric));
         bis = TL_SELECT(bis, (realv)((real_t)0), key <= best->k1);
         *edge = TL_SELECT(*edge, bis, other && bis < *edge);
     }

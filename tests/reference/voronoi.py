@@ -59,20 +59,54 @@ _KINKS = {"manhattan": ((1, 0), (0, 1)), "chebyshev": ((1, 1), (1, -1))}
 _EDGE_CANDIDATES = 8  # nearest other sites tried; asserted to be enough
 
 
+def _relative_sites(h, oa, ob, jitter):
+    """Sites of the window's cells (offsets ``oa``, ``ob`` from the point's cell, hashes
+    ``h``) relative to the point's cell origin."""
+    u = (h & 0xFFFF).astype(np.float64) / 65536.0
+    v = (h >> 16).astype(np.float64) / 65536.0
+    return oa[None, :] + 0.5 + jitter * (u - 0.5), ob[None, :] + 0.5 + jitter * (v - 0.5)
+
+
+def _flat(h, ci, cj, order, metric, jitter):
+    """Which sites tie with the nearest one on whole wedges, decided exactly from integers:
+    offset d = s - s1 with a zero component (chebyshev) or |dx| = |dy| (manhattan), where
+    dx 2^16 = (i - i1) 2^16 + jitter (u - u1) with u the 16-bit hash offset."""
+    rows = np.arange(order.shape[0])[:, None]
+    first = order[:, :1]
+    u, v = (h & 0xFFFF).astype(np.int64), (h >> 16).astype(np.int64)
+    di, dj = ci - ci[rows, first], cj - cj[rows, first]
+    du, dv = u - u[rows, first], v - v[rows, first]
+
+    def zero(n, m):  # n 2^16 + jitter m == 0, one rounding (none when the value is 0)
+        return n * 65536.0 + jitter * m.astype(np.float64) == 0
+
+    if metric == "chebyshev":
+        return zero(di, du) | zero(dj, dv)
+    return zero(di + dj, du + dv) | zero(di - dj, du - dv)
+
+
 def _cross(ax, ay, bx, by):
     return ax * by - ay * bx
 
 
-def _edge_polygonal(x, y, s1x, s1y, sx, sy, order, metric, check):
+def _edge_polygonal(x, y, sx, sy, flat, order, metric, check):
     """Distance under ``metric`` from each point to the nearest point q where some other site
     is at least as near as the nearest site s1: for each candidate site s, the smallest t
     whose ball around p holds a q with g(q) = rho(q - s1) - rho(q - s) >= 0, by bisection on
     t. g is linear between the kink lines of its two terms, so its maximum over the ball (a
     polygon) is at a vertex of the arrangement of the ball's sides and those lines: a ball
-    corner, a side crossing a line, or two lines crossing inside the ball."""
+    corner, a side crossing a line, or two lines crossing inside the ball.
+
+    Positions are relative to each point's cell (small numbers, few rounding errors).
+    ``flat`` marks the sites that tie with s1 on whole wedges in exact arithmetic (g = 0
+    there); for them g >= -1e-12 counts as reached, so that rounding cannot lose a wedge."""
+    first = order[:, 0]
+    s1x = sx[np.arange(order.shape[0]), first][:, None]
+    s1y = sy[np.arange(order.shape[0]), first][:, None]
     rows = np.arange(order.shape[0])[:, None]
     pick = order[:, 1 : _EDGE_CANDIDATES + 1]
     cx, cy = sx[rows, pick], sy[rows, pick]  # (n, K) candidate sites
+    floor = np.where(flat[rows, pick], -1e-12, 0.0)  # what g must reach
     rest = order[:, _EDGE_CANDIDATES + 1]
     rx, ry = sx[rows[:, 0], rest][:, None], sy[rows[:, 0], rest][:, None]
     px, py = np.broadcast_to(x, cx.shape), np.broadcast_to(y, cy.shape)
@@ -127,9 +161,9 @@ def _edge_polygonal(x, y, s1x, s1y, sx, sy, order, metric, check):
     hi = rho(cx - px, cy - py)  # the ball of this radius holds the site itself
     for _ in range(48):  # hi - lo ends below 4e-15 of the site distance
         mid = (lo + hi) / 2
-        reach = best_in_ball(mid) >= 0
+        reach = best_in_ball(mid) >= floor
         hi, lo = np.where(reach, mid, hi), np.where(reach, lo, mid)
-    res = np.where(g(px[..., None], py[..., None])[..., 0] >= 0, 0.0, hi).min(axis=1)
+    res = np.where(g(px[..., None], py[..., None])[..., 0] >= floor, 0.0, hi).min(axis=1)
     f1 = rho(s1x - x, s1y - y)[:, 0]
     untried = rho(rx - x, ry - y)[:, 0]
     assert not check or ((untried - f1) / 2 > res).all(), "too few edge candidates"
@@ -207,7 +241,15 @@ def voronoi(
                 bis[rows, first] = np.inf
                 res = bis.min(axis=1)
             elif metric in ("manhattan", "chebyshev"):
-                res = _edge_polygonal(x, y, s1x, s1y, sx, sy, order, metric, check)
+                res = _edge_polygonal(
+                    x - cx,
+                    y - cy,
+                    *_relative_sites(h, oa, ob, jitter),
+                    _flat(h, ci, cj, order, metric, jitter),
+                    order,
+                    metric,
+                    check,
+                )
             else:
                 raise ValueError("edge is not defined for minkowski")
             assert not check or (d1 + 2 * res < bound).all(), "window too small for edge"
