@@ -260,21 +260,15 @@ inline realv _tl_vor_edge_distance(realv px, realv py, realv dx, realv dy, realv
     return _tl_vor_edge_linf(px, py, dx, dy, flat);
 }
 
-#if TL_COORD_DOUBLE && !TL_REAL_DOUBLE
-#define _TL_VOR_RMASK_OF_COORD(m) TL_CONVERT(int, m)
-#else
-#define _TL_VOR_RMASK_OF_COORD(m) (m)
-#endif
-
 // Whether the chebyshev (or, for manhattan, the rotated) offset d = s_k - s_1 has a zero
 // component in exact arithmetic: the tie wedges exist exactly then. Chebyshev: dx = 0 only
 // for a site in the same column with the same hash offset, and both then round alike, so the
 // float test is exact. Manhattan: |dx| = |dy| with dx = da + j du / 2^16 (da the cell offset,
-// du the 16-bit hash offset), decided as n 2^16 + j m = 0 (n = da +- db, m = du +- dv) in
-// coordinate precision, where one rounding never turns 0 into anything else. Only a
-// nonzero |dx| - |dy| below that rounding (1e-16 cells with double coordinates, 1e-7 with
-// float ones) could pass for a tie. Rounded site positions missed ties at non-dyadic jitter
-// (the edge jumped by up to 0.03 cells across a lattice line, caught in review).
+// du the 16-bit hash offset), decided as n 2^16 + j m = 0 (n = da +- db, m = du +- dv): one
+// rounding never turns 0 into anything else, so exact ties always pass; only a nonzero
+// |dx| - |dy| below that rounding (1.2e-7 cells in float, 2e-16 in double) could pass too.
+// Rounded site positions missed ties at non-dyadic jitter (the edge jumped by up to 0.03
+// cells across a lattice line, caught in review).
 inline rmaskv _tl_vor_flat(const _tl_vor_point *q, const _tl_vor_best *best, int a, int b,
                            uintv h, realv ex, realv ey, int metric)
 {
@@ -283,10 +277,9 @@ inline rmaskv _tl_vor_flat(const _tl_vor_point *q, const _tl_vor_best *best, int
     intv da = (intv)a - best->a1, db = (intv)b - best->b1;
     intv du = TL_AS(int, h & 0xFFFFu) - TL_AS(int, best->h1 & 0xFFFFu);
     intv dv = TL_AS(int, h >> 16) - TL_AS(int, best->h1 >> 16);
-    coordv j = (coordv)((coord_t)q->jitter);
-    coordv along = TL_COORD(da + db) * (coord_t)65536 + j * TL_COORD(du + dv);
-    coordv across = TL_COORD(da - db) * (coord_t)65536 + j * TL_COORD(du - dv);
-    return _TL_VOR_RMASK_OF_COORD(along == (coord_t)0 || across == (coord_t)0);
+    realv along = TL_REAL(da + db) * (real_t)65536 + q->jitter * TL_REAL(du + dv);
+    realv across = TL_REAL(da - db) * (real_t)65536 + q->jitter * TL_REAL(du - dv);
+    return TL_RMASK(along == (real_t)0 || across == (real_t)0);
 }
 
 // Edge pass: the smallest distance from p to the region of the nearest site and another
