@@ -11,8 +11,9 @@ from reference import voronoi as vref
 import texlib as tl
 
 ATOL = 2e-6  # float32 distances (lattice units, values up to ~2) vs float64
-# minkowski goes through float pow() and the 1/e-th power amplifies its rounding: measured
-# relative error 1.2e-5 at e = 0.5, 1.4e-4 at e = 0.25 (float32; precision="float64" is exact)
+# minkowski distances are ill-conditioned near the axes for small exponents (the slope of
+# |dx|^e grows without bound as dx -> 0): measured relative error 1.8e-5 at e = 0.5, 2.5e-4
+# at e = 0.25, <= 8e-6 from e = 0.7 to 30 (float32; precision="float64": 6e-8)
 ATOL_MINKOWSKI = 3e-5
 RTOL_MINKOWSKI = 3e-4
 GAP = 1e-5  # nearest sites closer than this in distance may swap under float32 rounding
@@ -72,8 +73,9 @@ def test_matches_brute_force_for_every_metric_and_jitter(metric, jitter, output)
     )
 
 
-@pytest.mark.parametrize("exponent", [0.25, 0.5, 1.5, 4.0])
+@pytest.mark.parametrize("exponent", [0.25, 0.5, 1.5, 4.0, 30.0])
 def test_minkowski_exponents(exponent):
+    # 30: |dx|^30 underflows float for |dx| < 0.05, so distances are not summed as powers
     # small exponents inflate distances (the reference window grows with them)
     xs, ys = _points(3000 if exponent < 0.5 else 12000, seed=3)
     for output in ("f1", "f2"):

@@ -165,9 +165,10 @@ def voronoi(
     Kernel ``kernels/voronoi/cells.cl`` (its header states why the adaptive ring search is
     exact and the tie rule: smaller distance, then smaller lattice row, then column); digest
     section 3. Against the brute-force float64 reference (``tests/test_voronoi.py``): max
-    error 2e-6 for euclidean, manhattan and chebyshev outputs at every jitter; minkowski goes
-    through float ``pow`` (relative error 1.2e-5 at exponent 0.5, 1.4e-4 at 0.25). Usable
-    as the base of :func:`texlib.fbm`, :func:`texlib.turbulence` and :func:`texlib.ridged`
+    error 2e-6 for euclidean, manhattan and chebyshev outputs at every jitter; minkowski
+    distances are ill-conditioned near the axes for small exponents (relative error 2.5e-4 at
+    exponent 0.25, 1.8e-5 at 0.5, <= 8e-6 from 0.7 to 30; 6e-8 with precision="float64").
+    Usable as the base of :func:`texlib.fbm`, :func:`texlib.turbulence` and :func:`texlib.ridged`
     (1-channel outputs).
 
     Examples

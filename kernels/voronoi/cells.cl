@@ -29,6 +29,7 @@
 
 #include "common/hash.cl"
 #include "common/lattice.cl"
+#include "common/powpos.cl"
 
 #define TL_VORONOI_EUCLIDEAN 0
 #define TL_VORONOI_MANHATTAN 1
@@ -58,7 +59,10 @@
 
 // ---- private --------------------------------------------------------------------------------
 
-// A monotone "key" of the distance: d^2 (euclidean), d (manhattan, chebyshev), d^e (minkowski).
+// A monotone "key" of the distance: d^2 (euclidean), d itself (the others). Minkowski is
+// evaluated as d = M (1 + (m / M)^e)^(1/e) with M = max(|dx|, |dy|), m = min: the same two
+// powers per site as |dx|^e + |dy|^e, but nothing underflows (0.05^30 is below float's range,
+// and F1 came out 0 at exponent 30).
 inline realv _tl_vor_key(realv dx, realv dy, int metric, real_t e)
 {
     realv ax = TL_FABS(dx), ay = TL_FABS(dy);
@@ -66,27 +70,22 @@ inline realv _tl_vor_key(realv dx, realv dy, int metric, real_t e)
         return dx * dx + dy * dy;
     if (metric == TL_VORONOI_MANHATTAN)
         return ax + ay;
+    realv big = TL_SELECT(ax, ay, ay > ax);
     if (metric == TL_VORONOI_CHEBYSHEV)
-        return TL_SELECT(ax, ay, ay > ax);
-    return pow(ax, (realv)e) + pow(ay, (realv)e);
+        return big;
+    realv small = TL_SELECT(ay, ax, ay > ax);
+    realv ratio = TL_SELECT(small / big, (realv)((real_t)0), big == (real_t)0);
+    return big * tl_pow_pos((real_t)1 + tl_pow_pos(ratio, e), (real_t)1 / e);
 }
 
-inline realv _tl_vor_key_of(realv d, int metric, real_t e)
+inline realv _tl_vor_key_of(realv d, int metric)
 {
-    if (metric == TL_VORONOI_EUCLIDEAN)
-        return d * d;
-    if (metric == TL_VORONOI_MINKOWSKI)
-        return pow(d, (realv)e);
-    return d;
+    return metric == TL_VORONOI_EUCLIDEAN ? d * d : d;
 }
 
-inline realv _tl_vor_dist_of(realv key, int metric, real_t e)
+inline realv _tl_vor_dist_of(realv key, int metric)
 {
-    if (metric == TL_VORONOI_EUCLIDEAN)
-        return sqrt(key);
-    if (metric == TL_VORONOI_MINKOWSKI)
-        return pow(key, (realv)((real_t)1 / e));
-    return key;
+    return metric == TL_VORONOI_EUCLIDEAN ? sqrt(key) : key;
 }
 
 // The hash term of cell c + a along one axis (wrapped modulo the period when tiled).
@@ -310,7 +309,7 @@ inline void _tl_vor_smooth_ring(const _tl_vor_point *q, int r, int metric, real_
         realv sx, sy;
         uintv h;
         _tl_vor_site(q, a, b, &sx, &sy, &h);
-        realv dk = _tl_vor_dist_of(_tl_vor_key(sx - q->fx, sy - q->fy, metric, e), metric, e);
+        realv dk = _tl_vor_dist_of(_tl_vor_key(sx - q->fx, sy - q->fy, metric, e), metric);
         realv term = TL_EXP(-(dk - d1) / smoothness);
         *sum += TL_SELECT((realv)((real_t)0), term, dk < cut);
     }
@@ -337,7 +336,7 @@ inline void _tl_vor_search(coordv px, coordv py, uint seed, coord_t period, real
     _tl_vor_block3(q, best, metric, exponent);
     for (int r = 2; r < _TL_VOR_MAX_RING; ++r) {
         realv target = need_f2 ? best->k2 : best->k1;
-        if (!_TL_ANY(target >= _tl_vor_key_of(_tl_vor_bound(q, r), metric, exponent)))
+        if (!_TL_ANY(target >= _tl_vor_key_of(_tl_vor_bound(q, r), metric)))
             break;
         _tl_vor_ring(q, best, r, metric, exponent);
     }
@@ -353,13 +352,13 @@ TL_INLINE realv tl_voronoi2(coordv px, coordv py, uint seed, coord_t period, rea
     _tl_vor_best best;
     int need_f2 = output == TL_VORONOI_F2 || output == TL_VORONOI_F2_MINUS_F1;
     _tl_vor_search(px, py, seed, period, jitter, exponent, metric, need_f2, &q, &best);
-    realv d1 = _tl_vor_dist_of(best.k1, metric, exponent);
+    realv d1 = _tl_vor_dist_of(best.k1, metric);
     if (output == TL_VORONOI_F1)
         return d1;
     if (output == TL_VORONOI_F2)
-        return _tl_vor_dist_of(best.k2, metric, exponent);
+        return _tl_vor_dist_of(best.k2, metric);
     if (output == TL_VORONOI_F2_MINUS_F1)
-        return _tl_vor_dist_of(best.k2, metric, exponent) - d1;
+        return _tl_vor_dist_of(best.k2, metric) - d1;
     if (output == TL_VORONOI_CELL_VALUE)
         return tl_hash_unit(tl_hash_mixv(best.h1 ^ 0x5BD1E995u));
     if (output == TL_VORONOI_CELL_ID) {
