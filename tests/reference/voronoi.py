@@ -25,9 +25,19 @@ def sites(ci, cj, seed, jitter, period=None):
     wi = ci if period is None else np.mod(ci, period)
     wj = cj if period is None else np.mod(cj, period)
     h = ref.hash2(wi, wj, seed).astype(np.uint64)
-    u = (h & 0xFFFF).astype(np.float64) / 65536.0
-    v = (h >> 16).astype(np.float64) / 65536.0
-    return ci + 0.5 + jitter * (u - 0.5), cj + 0.5 + jitter * (v - 0.5), h
+    ox, oy = _site_offsets(h, jitter)
+    return ci + ox, cj + oy, h
+
+
+def _hash_offsets(h):
+    """The 16-bit offsets u, v (int64 in [0, 65535]) that place a cell's site."""
+    return (h & 0xFFFF).astype(np.int64), (h >> 16).astype(np.int64)
+
+
+def _site_offsets(h, jitter):
+    """Where in its cell the site of hash ``h`` lies: 0.5 + jitter (u / 2^16 - 0.5), per axis."""
+    u, v = _hash_offsets(h)
+    return 0.5 + jitter * (u / 65536.0 - 0.5), 0.5 + jitter * (v / 65536.0 - 0.5)
 
 
 def _key(dx, dy, metric, exponent):
@@ -59,21 +69,13 @@ _KINKS = {"manhattan": ((1, 0), (0, 1)), "chebyshev": ((1, 1), (1, -1))}
 _EDGE_CANDIDATES = 8  # nearest other sites tried; asserted to be enough
 
 
-def _relative_sites(h, oa, ob, jitter):
-    """Sites of the window's cells (offsets ``oa``, ``ob`` from the point's cell, hashes
-    ``h``) relative to the point's cell origin."""
-    u = (h & 0xFFFF).astype(np.float64) / 65536.0
-    v = (h >> 16).astype(np.float64) / 65536.0
-    return oa[None, :] + 0.5 + jitter * (u - 0.5), ob[None, :] + 0.5 + jitter * (v - 0.5)
-
-
 def _flat(h, ci, cj, order, metric, jitter):
     """Which sites tie with the nearest one on whole wedges, decided exactly from integers:
     offset d = s - s1 with a zero component (chebyshev) or |dx| = |dy| (manhattan), where
     dx 2^16 = (i - i1) 2^16 + jitter (u - u1) with u the 16-bit hash offset."""
     rows = np.arange(order.shape[0])[:, None]
     first = order[:, :1]
-    u, v = (h & 0xFFFF).astype(np.int64), (h >> 16).astype(np.int64)
+    u, v = _hash_offsets(h)
     di, dj = ci - ci[rows, first], cj - cj[rows, first]
     du, dv = u - u[rows, first], v - v[rows, first]
 
@@ -100,15 +102,14 @@ def _edge_polygonal(x, y, sx, sy, flat, order, metric, check):
     Positions are relative to each point's cell (small numbers, few rounding errors).
     ``flat`` marks the sites that tie with s1 on whole wedges in exact arithmetic (g = 0
     there); for them g >= -1e-12 counts as reached, so that rounding cannot lose a wedge."""
-    first = order[:, 0]
-    s1x = sx[np.arange(order.shape[0]), first][:, None]
-    s1y = sy[np.arange(order.shape[0]), first][:, None]
     rows = np.arange(order.shape[0])[:, None]
+    first = order[:, :1]
+    s1x, s1y = sx[rows, first], sy[rows, first]
     pick = order[:, 1 : _EDGE_CANDIDATES + 1]
     cx, cy = sx[rows, pick], sy[rows, pick]  # (n, K) candidate sites
     floor = np.where(flat[rows, pick], -1e-12, 0.0)  # what g must reach
-    rest = order[:, _EDGE_CANDIDATES + 1]
-    rx, ry = sx[rows[:, 0], rest][:, None], sy[rows[:, 0], rest][:, None]
+    rest = order[:, _EDGE_CANDIDATES + 1 : _EDGE_CANDIDATES + 2]
+    rx, ry = sx[rows, rest], sy[rows, rest]
     px, py = np.broadcast_to(x, cx.shape), np.broadcast_to(y, cy.shape)
 
     def rho(dx, dy):
@@ -233,18 +234,20 @@ def voronoi(
             pos = np.stack([sx[rows, first], sy[rows, first]], axis=-1)
             res = pos if period is None else np.mod(pos, period)
         elif output == "edge":
-            s1x, s1y = sx[rows, first][:, None], sy[rows, first][:, None]
             if metric == "euclidean":
+                s1x, s1y = sx[rows, first][:, None], sy[rows, first][:, None]
                 sep = np.sqrt((sx - s1x) ** 2 + (sy - s1y) ** 2)
                 with np.errstate(divide="ignore", invalid="ignore"):
                     bis = (key - k1[:, None]) / (2 * sep)
                 bis[rows, first] = np.inf
                 res = bis.min(axis=1)
             elif metric in ("manhattan", "chebyshev"):
+                ox, oy = _site_offsets(h, jitter)  # relative to the point's cell
                 res = _edge_polygonal(
                     x - cx,
                     y - cy,
-                    *_relative_sites(h, oa, ob, jitter),
+                    oa[None, :] + ox,
+                    ob[None, :] + oy,
                     _flat(h, ci, cj, order, metric, jitter),
                     order,
                     metric,
