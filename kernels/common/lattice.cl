@@ -34,11 +34,11 @@ inline void _tl_split(coordv p, uintv *cell, realv *f)
     // r from the bits, not as s - M, which relaxed math would fold back to p
     longv rounded = TL_AS(long, p + magic) - (long)0x4338000000000000l;
     coordv r = TL_COORD(rounded);
-    intv below = TL_CONVERT(int, r > p);  // 0 or -1 per lane (1 for a scalar)
+    const longv up = r > p;  // rounded up: floor is r - 1 (-1 per lane, 1 for a scalar)
     coordv d = p - r;
-    d = TL_SELECT(d, d + (coord_t)1, r > p);
+    d = TL_SELECT(d, d + (coord_t)1, up);
     uintv low = TL_CONVERT(uint, rounded);
-    *cell = TL_SELECT(low, low - 1u, below);
+    *cell = TL_SELECT(low, low - 1u, TL_CONVERT(int, up));
     *f = TL_REAL(d);
 }
 #else
