@@ -265,7 +265,9 @@ def run(repeats=15):
         ours = {label: fn for label, fn in fns.items() if label.startswith("texlib")}
         bar = {cv2_label: fns[cv2_label]} if cv2_label else {}
         # texlib and its cv2 bar in turns; every other peer in a block of its own
-        medians = alternating_medians([ours, bar] if bar else [ours], repeats=repeats)
+        medians = alternating_medians(  # every function was warmed up above
+            [ours, bar] if bar else [ours], repeats=repeats, warmup=False
+        )
         for label, fn in fns.items():
             if label not in medians:
                 medians[label] = median_time(fn, repeats=repeats, warmup=1)

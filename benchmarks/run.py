@@ -51,6 +51,7 @@ class Workload:
     field: tl.Field
     reference: object  # callable(shape, region) -> float64 array
     peer: str | None
+    tile: int | None = None  # error tile side when the reference is too slow for --tile
 
 
 def _positions(shape, region):
@@ -90,10 +91,10 @@ def workloads():
         n = ref.perlin2(5 * x_, 5 * y_, SEED)
         return (1 + np.sin(50 * ((x_ + n) / 2))) / 2
 
-    def voronoi_ref(output):
+    def voronoi_ref(output, **kw):
         def run(shape, region):
             px, py = _positions(shape, region)
-            return vref.voronoi(px, py, SEED, output=output)
+            return vref.voronoi(px, py, SEED, output=output, **kw)
 
         return run
 
@@ -141,6 +142,19 @@ def workloads():
             tl.voronoi(scale=SCALE, seed=SEED, output="edge"),
             voronoi_ref("edge"),
             "cellular_f1",
+        ),
+        Workload(
+            "voronoi edge manhattan",
+            tl.voronoi(scale=SCALE, seed=SEED, metric="manhattan", output="edge"),
+            voronoi_ref("edge", metric="manhattan"),
+            None,
+            tile=128,  # the reference bisects every bisector: ~1 ms a point
+        ),
+        Workload(
+            "voronoi F1 minkowski 3",
+            tl.voronoi(scale=SCALE, seed=SEED, metric="minkowski", exponent=3.0),
+            voronoi_ref("f1", metric="minkowski", exponent=3.0),
+            None,
         ),
     ]
 
@@ -223,7 +237,7 @@ def run(args):
             # into a reused out= array: no allocation or first-touch page faults
             reused = np.empty(shape, np.float32)
             seconds_out = _time_render(w.field, shape, mode, args.repeats, out=reused)
-            max_err, rms_err = _errors(w, args.size, mode, min(args.tile, args.size))
+            max_err, rms_err = _errors(w, args.size, mode, min(w.tile or args.tile, args.size))
             entry["modes"][mode] = {
                 "msps": msamples_per_s(n, seconds),
                 "msps_out": msamples_per_s(n, seconds_out),

@@ -27,7 +27,11 @@ def median_time(fn: Callable[[], Any], *, repeats: int = 7, warmup: int = 1) -> 
 
 
 def alternating_medians(
-    groups: list[dict[str, Callable[[], Any]]], *, repeats: int = 7, block: int = 3
+    groups: list[dict[str, Callable[[], Any]]],
+    *,
+    repeats: int = 7,
+    block: int = 3,
+    warmup: bool = True,
 ) -> dict[str, float]:
     """Median wall time (seconds) of every function of ``groups``, measured in turns.
 
@@ -37,12 +41,13 @@ def alternating_medians(
     group left running (OpenCV's spinning thread pool steals the cores for a while after a
     call). Taking turns lets two libraries' ratio see the same machine: this shared VM
     drifts up to 2x within a minute, so timing one library's block after the other's
-    measured the same code at 0.40x and 0.81x of its peer in two runs.
+    measured the same code at 0.40x and 0.81x of its peer in two runs. ``warmup``: call
+    every function once first (builds, caches, thread pools), unless the caller has.
     """
     if repeats < 1 or block < 1:
         raise ValueError("repeats and block must be >= 1")
     times: dict[str, list[float]] = {label: [] for group in groups for label in group}
-    for group in groups:  # warm-up: builds, caches, thread pools
+    for group in groups if warmup else ():
         for fn in group.values():
             fn()
     for _ in range(-(-repeats // block)):
