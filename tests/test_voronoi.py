@@ -189,6 +189,37 @@ def test_polygonal_metric_edges_match_brute_force(metric, jitter):
     assert_allclose(got, want, rtol=0, atol=ATOL)
 
 
+@pytest.mark.parametrize(
+    ("exponent", "jitter"),
+    [(1.1, 1.0), (1.5, 0.5), (3.0, 1.0), (3.0, 0.0), (8.0, 1.0), (30.0, 0.5), (30.0, 0.0)],
+)
+def test_minkowski_edges_match_brute_force(exponent, jitter):
+    # the reference solves 1025 lines across each bisector and refines every local minimum;
+    # the kernel sweeps 17 to 129 lines: a missed minimum would show as a too-large edge.
+    # 1.1: the bends sharpen towards the manhattan polyline; 30: near-ties at jitter 0
+    xs, ys = _points(250, seed=50 + int(10 * exponent) + int(10 * jitter))
+    kw = {"seed": 23, "jitter": jitter, "metric": "minkowski", "exponent": exponent}
+    got = tl.voronoi(output="edge", **kw).sample(xs, ys)
+    want = vref.voronoi(xs, ys, output="edge", **kw)
+    assert_allclose(got, want, rtol=0, atol=3e-6)
+    assert (want > 0.05).mean() > 0.5  # not a test of zeros
+
+
+def test_minkowski_edge_at_huge_coordinates_and_its_closed_form_cases():
+    xs, ys = _points(150, spread=1.0, seed=60)
+    kw = {"seed": 8, "metric": "minkowski", "exponent": 2.5}
+    field = tl.voronoi(output="edge", **kw)
+    for offset in (0.0, 3e8):
+        want = vref.voronoi(xs + offset, ys - offset, output="edge", **kw)
+        assert_allclose(field.sample(xs + offset, ys - offset), want, rtol=0, atol=3e-6)
+    # exponents 1 and 2 are manhattan and euclidean, and take their closed forms
+    xs, ys = _points(3000, seed=61)
+    for exponent, metric in ((1.0, "manhattan"), (2.0, "euclidean")):
+        mink = tl.voronoi(seed=8, metric="minkowski", exponent=exponent, output="edge")
+        want = vref.voronoi(xs, ys, 8, metric=metric, output="edge")
+        assert_allclose(mink.sample(xs, ys), want, rtol=0, atol=ATOL)
+
+
 def test_manhattan_ties_are_decided_exactly_at_any_jitter():
     # near diagonal pairs that tie in exact arithmetic but whose rounded positions differ
     # (u_k - u_1 = v_k - v_1 at jitter 0.95): the tie wedges must not be lost to rounding
@@ -203,20 +234,24 @@ def test_manhattan_ties_are_decided_exactly_at_any_jitter():
     assert abs(float(field.sample(xs[1], ys[1])) - float(field.sample(xs[0], ys[0]))) <= step
 
 
-def _norm(metric, dx, dy):
+def _norm(metric, dx, dy, exponent=3.0):
     if metric == "manhattan":
         return np.abs(dx) + np.abs(dy)
     if metric == "chebyshev":
         return np.maximum(np.abs(dx), np.abs(dy))
+    if metric == "minkowski":
+        return (np.abs(dx) ** exponent + np.abs(dy) ** exponent) ** (1 / exponent)
     return np.hypot(dx, dy)
 
 
-@pytest.mark.parametrize("metric", ["euclidean", "manhattan", "chebyshev"])
+@pytest.mark.parametrize("metric", ["euclidean", "manhattan", "chebyshev", "minkowski"])
 def test_edge_properties_under_every_metric(metric):
     # on many samples: 1-Lipschitz under the metric, >= (F2 - F1) / 2 (a point as near to
     # another site is at least that far by the triangle inequality), <= the distance to the
-    # midpoint of the two nearest sites, and 0 on borders
-    xs, ys = _points(400000, spread=1000.0, seed=40 + len(metric))
+    # midpoint of the two nearest sites, and 0 on borders (minkowski at exponent 3: its
+    # search costs ~300x more per sample, so fewer samples)
+    n = 40000 if metric == "minkowski" else 400000
+    xs, ys = _points(n, spread=1000.0, seed=40 + len(metric))
     field = tl.voronoi(seed=21, metric=metric, output="edge")
     edge = field.sample(xs, ys).astype(np.float64)
     gap = tl.voronoi(seed=21, metric=metric, output="f2-f1").sample(xs, ys)
@@ -294,7 +329,8 @@ def test_composes_with_the_field_graph():
         ({"metric": "cosine"}, "metric"),
         ({"output": "f3"}, "output"),
         ({"smoothness": -1}, "smoothness"),
-        ({"output": "edge", "metric": "minkowski"}, "minkowski"),
+        ({"output": "edge", "metric": "minkowski", "exponent": 0.5}, "exponent"),
+        ({"output": "edge", "metric": "minkowski", "exponent": 40}, "chebyshev"),
         ({"scale": 2.5, "tileable": True}, "integer"),
         ({"scale": 0}, "scale"),
     ],

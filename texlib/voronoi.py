@@ -40,6 +40,9 @@ class VoronoiOutput(IntEnum):
 
 _METRICS = {m.name.lower(): m for m in VoronoiMetric}
 _OUTPUTS = {o.name.lower().replace("_minus_", "-"): o for o in VoronoiOutput}
+# the minkowski edge search is verified up to here (kernels/voronoi/minkowski_edge.cl); beyond,
+# the bisector's near-ties defeat float rounding, and chebyshev is within 2.2 %
+_EDGE_MAX_EXPONENT = 32.0
 
 
 class Voronoi(Generator):
@@ -133,7 +136,8 @@ def voronoi(
         ``"f1"`` (distance to the nearest site), ``"f2"`` (second nearest), ``"f2-f1"``,
         ``"edge"`` (distance under the metric to the border of the nearest site's cell, i.e.
         to the nearest point that another site is at least as near to: 0 on borders,
-        1-Lipschitz under the metric, >= (F2 - F1) / 2; not for ``minkowski``),
+        1-Lipschitz under the metric, >= (F2 - F1) / 2; ``minkowski`` needs an exponent in
+        [1, 32], and costs far more: 0.03 to 0.12 Msamples/s, against 50 for euclidean),
         ``"cell_value"`` (a hash of the nearest cell, uniform in [0, 1)), ``"cell_id"``
         (``(j mod 4096) * 4096 + (i mod 4096)`` for the nearest cell ``(i, j)``: an integer
         below 2**24, exact in float32), ``"position"``
@@ -157,7 +161,8 @@ def voronoi(
     ------
     ValueError
         For jitter outside [0, 1], an exponent below 0.25 or not finite, a smoothness
-        outside [0, 4], an unknown metric or output, ``edge`` with ``metric="minkowski"``, or the
+        outside [0, 4], an unknown metric or output, ``edge`` with ``metric="minkowski"`` and an
+        exponent outside [1, 32], or the
         errors of :func:`texlib.perlin` (scale, seed, tileable, at).
 
     Notes
@@ -168,6 +173,10 @@ def voronoi(
     error 2e-6 for euclidean, manhattan and chebyshev outputs at every jitter; minkowski
     distances are ill-conditioned near the axes for small exponents (relative error 2.5e-4 at
     exponent 0.25, 1.8e-5 at 0.5, <= 8e-6 from 0.7 to 30; 6e-8 with precision="float64").
+    The minkowski ``edge`` is a one-dimensional minimisation along each bisector
+    (``kernels/voronoi/minkowski_edge.cl``): max error 2e-6 at exponents 1.02 to 32 and jitter
+    0 to 1, but for rare near-degenerate points below exponent 1.3 (1.8e-5 once in 3000); it
+    samples the bisector, which is verified, not proven, to find the minimum.
     Usable as the base of :func:`texlib.fbm`, :func:`texlib.turbulence` and :func:`texlib.ridged`
     (1-channel outputs).
 
@@ -186,10 +195,15 @@ def voronoi(
     check_choice("metric", metric, tuple(_METRICS))
     check_choice("output", output, tuple(_OUTPUTS))
     if output == "edge" and metric == "minkowski":
-        raise ValueError(
-            "output='edge' needs metric='euclidean', 'manhattan' or 'chebyshev' (their cell "
-            "borders are lines and polylines, measured exactly); got metric='minkowski'"
-        )
+        if not 1 <= exponent <= _EDGE_MAX_EXPONENT:
+            raise ValueError(
+                f"output='edge' with metric='minkowski' needs exponent in [1, "
+                f"{_EDGE_MAX_EXPONENT}] (below 1 the distance breaks the triangle inequality "
+                "that the edge's bounds rest on; above, use metric='chebyshev'); "
+                f"got {exponent!r}"
+            )
+        # the same norms, measured by their exact closed forms
+        metric = {1.0: "manhattan", 2.0: "euclidean"}.get(exponent, metric)
     at = _check_at(at)
     if len(at) != 2:
         raise ValueError(f"at must have 2 components (voronoi is 2D), got {len(at)}")

@@ -57,6 +57,8 @@
 #define _TL_ANY(m) any(m)
 #endif
 
+#include "voronoi/minkowski_edge.cl"
+
 // ---- private --------------------------------------------------------------------------------
 
 // A monotone "key" of the distance: d^2 (euclidean), d itself (the others). Minkowski is
@@ -301,6 +303,77 @@ inline void _tl_vor_edge_ring(const _tl_vor_point *q, const _tl_vor_best *best, 
     }
 }
 
+// Edge pass under minkowski(e), 1 < e <= 32. Every bisector holds the midpoint of its two
+// sites, so the nearest midpoint of s_1 and a 3x3 site bounds the edge from above (E). Then
+// the 3x3 sites get the one-dimensional search of minkowski_edge.cl in the order of their
+// lower bounds (d_k - d_1) / 2, each point of the vector taking its own next site, until no
+// point has a site left below its E; then the rings beyond, while B(r) < d_1 + 2 E.
+inline realv _tl_vor_edge_minkowski_pass(const _tl_vor_point *q, const _tl_vor_best *best,
+                                         real_t e, realv d1)
+{
+    const realv inf = (realv)((real_t)INFINITY);
+    realv px = q->fx - best->s1x, py = q->fy - best->s1y;
+    realv E = inf;
+    realv ox[9], oy[9], low[9];
+    int n = 0;
+    for (int b2 = -1; b2 <= 1; ++b2) {  // the 3x3 block
+        for (int a2 = -1; a2 <= 1; ++a2) {
+            realv sx, sy;
+            uintv h;
+            _tl_vor_site(q, a2, b2, &sx, &sy, &h);
+            rmaskv other = TL_RMASK((intv)(64 * b2 + a2) != best->t1);
+            realv mx = (real_t)0.5 * (sx + best->s1x), my = (real_t)0.5 * (sy + best->s1y);
+            realv dm = _tl_vor_key(mx - q->fx, my - q->fy, TL_VORONOI_MINKOWSKI, e);
+            E = TL_SELECT(E, TL_FMIN(E, dm), other);
+            realv dk = _tl_vor_key(sx - q->fx, sy - q->fy, TL_VORONOI_MINKOWSKI, e);
+            E = TL_SELECT(E, (realv)((real_t)0), other && dk <= d1);  // a tie: on the border
+            ox[n] = sx - best->s1x;
+            oy[n] = sy - best->s1y;
+            low[n] = TL_SELECT(inf, (real_t)0.5 * (dk - d1), other);
+            ++n;
+        }
+    }
+    for (int j = 0; j < 9; ++j) {
+        realv lb = low[0], dx = ox[0], dy = oy[0];
+        intv at = (intv)0;
+        for (int i = 1; i < 9; ++i) {
+            rmaskv lower = low[i] < lb;
+            lb = TL_SELECT(lb, low[i], lower);
+            dx = TL_SELECT(dx, ox[i], lower);
+            dy = TL_SELECT(dy, oy[i], lower);
+            at = TL_SELECT(at, (intv)i, TL_CONVERT(int, lower));
+        }
+        rmaskv need = lb < E;
+        if (!_TL_ANY(need))
+            break;
+        for (int i = 0; i < 9; ++i)
+            low[i] = TL_SELECT(low[i], inf, TL_RMASK(at == i));
+        realv bound = TL_SELECT((realv)((real_t)1), E, E > (real_t)0);
+        realv dist = _tl_vor_edge_minkowski(px, py, dx, dy, e, bound);
+        E = TL_SELECT(E, TL_FMIN(E, dist), need);
+    }
+    for (int r = 2; r < _TL_VOR_MAX_RING; ++r) {
+        if (!_TL_ANY(d1 + (real_t)2 * E >= _tl_vor_bound(q, r)))
+            break;
+        _TL_VOR_FOR_RING(r, a, b) {
+            realv sx, sy;
+            uintv h;
+            _tl_vor_site(q, a, b, &sx, &sy, &h);
+            rmaskv other = TL_RMASK((intv)(64 * b + a) != best->t1);
+            realv dk = _tl_vor_key(sx - q->fx, sy - q->fy, TL_VORONOI_MINKOWSKI, e);
+            E = TL_SELECT(E, (realv)((real_t)0), other && dk <= d1);
+            rmaskv need = other && (real_t)0.5 * (dk - d1) < E;
+            if (_TL_ANY(need)) {
+                realv bound = TL_SELECT((realv)((real_t)1), E, E > (real_t)0);
+                realv dist = _tl_vor_edge_minkowski(px, py, sx - best->s1x, sy - best->s1y,
+                                                    e, bound);
+                E = TL_SELECT(E, TL_FMIN(E, dist), need);
+            }
+        }
+    }
+    return E;
+}
+
 // Smooth-F1 pass: sum of exp(-(d_k - d1) / s) over the sites of ring r with d_k < cut.
 inline void _tl_vor_smooth_ring(const _tl_vor_point *q, int r, int metric, real_t e,
                                 real_t smoothness, realv d1, realv cut, realv *sum)
@@ -372,7 +445,9 @@ TL_INLINE realv tl_voronoi2(coordv px, coordv py, uint seed, coord_t period, rea
         }
         return TL_REAL(((cj & 0xFFFu) << 12) | (ci & 0xFFFu));
     }
-    if (output == TL_VORONOI_EDGE) {  // not minkowski (texlib/voronoi.py enforces it)
+    if (output == TL_VORONOI_EDGE && metric == TL_VORONOI_MINKOWSKI)
+        return _tl_vor_edge_minkowski_pass(&q, &best, exponent, d1);
+    if (output == TL_VORONOI_EDGE) {
         realv edge = (realv)((real_t)INFINITY);
         for (int r = 0; r < _TL_VOR_MAX_RING; ++r) {
             if (r >= 2 && !_TL_ANY(d1 + (real_t)2 * edge >= _tl_vor_bound(&q, r)))

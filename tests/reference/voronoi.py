@@ -171,6 +171,111 @@ def _edge_polygonal(x, y, sx, sy, flat, order, metric, check):
     return res
 
 
+def _mink_rho(vx, vy, e):
+    """(|vx|^e + |vy|^e)^(1/e), scaled by the larger component so nothing underflows."""
+    ax, ay = np.abs(vx), np.abs(vy)
+    big, small = np.maximum(ax, ay), np.minimum(ax, ay)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ratio = np.where(big > 0, small / big, 0.0)
+    return big * (1 + ratio**e) ** (1 / e)
+
+
+def _mink_farther_from_first(qx, qy, s1x, s1y, skx, sky, e):
+    """Whether rho(q - s1) >= rho(q - sk) (q in sk's region), from the sign of
+    sum_i |q_i - s1_i|^e - |q_i - sk_i|^e over a common scale (no cancellation at large e)."""
+    comps = [np.abs(qx - s1x), np.abs(qy - s1y), np.abs(qx - skx), np.abs(qy - sky)]
+    scale = np.maximum(np.maximum(comps[0], comps[1]), np.maximum(comps[2], comps[3]))
+    a, b, c, d = ((v / scale) ** e for v in comps)
+    return (a - c) + (b - d) >= 0
+
+
+_MINK_LINES = 1025  # lines per site pair; each sampled local minimum is then refined
+
+
+def _edge_minkowski(x, y, sx, sy, order, e, check):
+    """Distance under minkowski(e) from each point to the nearest point q that some other site
+    is at least as near to as the nearest site s1, by brute force along the bisectors.
+
+    For each candidate site s (those whose lower bound (d_s - d_1) / 2 is below the nearest
+    midpoint bound, which every bisector passes), lines parallel to s - s1 cross its
+    bisector exactly once (rho(q - s1) - rho(q - s) never decreases along them, by
+    convexity), so bisection on each line finds the crossing. 1025 lines span every offset
+    at which a crossing can be nearer than the bound; every sampled local minimum of the
+    distance is refined by golden-section search over its two neighbouring intervals."""
+    rows = np.arange(order.shape[0])[:, None]
+    s1x, s1y = sx[rows, order[:, :1]], sy[rows, order[:, :1]]
+    pick = order[:, 1 : _EDGE_CANDIDATES + 1]
+    cx, cy = sx[rows, pick], sy[rows, pick]
+    d1 = _mink_rho(s1x - x, s1y - y, e)[:, 0]
+    dk = _mink_rho(cx - x, cy - y, e)
+    bound = _mink_rho((s1x + cx) / 2 - x, (s1y + cy) / 2 - y, e).min(axis=1)
+    res = bound.copy()
+    need_r, need_c = np.nonzero((dk - d1[:, None]) / 2 < bound[:, None])
+    if need_r.size:
+        px, py = x[need_r, 0], y[need_r, 0]
+        ax, ay = s1x[need_r, 0], s1y[need_r, 0]
+        bx, by = cx[need_r, need_c], cy[need_r, need_c]
+        reach = np.sqrt(2) * bound[need_r]  # rho >= L-inf >= L2 / sqrt(2)
+        dist = _edge_minkowski_pairs(px, py, ax, ay, bx, by, reach, e)
+        np.minimum.at(res, need_r, dist)
+    ties = (dk <= d1[:, None]).any(axis=1)  # p is on a border
+    res = np.where(ties, 0.0, res)
+    rest = order[:, _EDGE_CANDIDATES + 1 : _EDGE_CANDIDATES + 2]
+    untried = _mink_rho(sx[rows, rest] - x, sy[rows, rest] - y, e)[:, 0]
+    assert not check or ((untried - d1) / 2 > res).all(), "too few edge candidates"
+    return res
+
+
+def _edge_minkowski_pairs(px, py, ax, ay, bx, by, reach, e):
+    """min rho(q - p) over the bisector of sites a and b, within L2 distance ``reach`` of p
+    (else reach / sqrt(2)); one row per point."""
+    length = np.hypot(bx - ax, by - ay)
+    ux, uy = (bx - ax) / length, (by - ay) / length
+    mx, my = (ax + bx) / 2, (ay + by) / 2
+    s_p = (px - mx) * ux + (py - my) * uy  # p in the frame (along u, along the normal)
+    w_p = (py - my) * ux - (px - mx) * uy
+
+    def crossing(w, s_p, ux, uy, mx, my, ax, ay, bx, by, reach):
+        lo, hi = s_p - reach, s_p + reach
+        for _ in range(56):  # the bracket ends below 2^-54 of its width
+            mid = (lo + hi) / 2
+            qx, qy = mx + mid * ux - w * uy, my + mid * uy + w * ux
+            inside = _mink_farther_from_first(qx, qy, ax, ay, bx, by, e)
+            lo, hi = np.where(inside, lo, mid), np.where(inside, mid, hi)
+        return mx + hi * ux - w * uy, my + hi * uy + w * ux
+
+    cols = [v[:, None] for v in (s_p, ux, uy, mx, my, ax, ay, bx, by, reach, px, py)]
+
+    def distance(w, args):
+        qx, qy = crossing(w, *args[:-2])
+        return _mink_rho(qx - args[-2], qy - args[-1], e)
+
+    offsets = np.linspace(-1, 1, _MINK_LINES)
+    w = w_p[:, None] + reach[:, None] * offsets
+    h = distance(w, cols)
+    best = h.min(axis=1)
+    local = np.zeros(h.shape, bool)
+    local[:, 1:-1] = (h[:, 1:-1] <= h[:, :-2]) & (h[:, 1:-1] <= h[:, 2:])
+    r, c = np.nonzero(local)
+    if r.size:
+        step = 2 * reach[r] / (_MINK_LINES - 1)
+        lo, hi = w[r, c] - step, w[r, c] + step
+        sub = [v[r] for v in cols]
+        golden = (np.sqrt(5) - 1) / 2
+        x1, x2 = hi - golden * (hi - lo), lo + golden * (hi - lo)
+        f1, f2 = distance(x1[:, None], sub)[:, 0], distance(x2[:, None], sub)[:, 0]
+        for _ in range(60):  # the interval shrinks to 3e-13 of its width
+            left = f1 < f2
+            lo, hi = np.where(left, lo, x1), np.where(left, x2, hi)
+            n1 = np.where(left, hi - golden * (hi - lo), x2)
+            n2 = np.where(left, x1, lo + golden * (hi - lo))
+            fn = distance(np.where(left, n1, n2)[:, None], sub)[:, 0]
+            f1, f2 = np.where(left, fn, f2), np.where(left, f1, fn)
+            x1, x2 = n1, n2
+        np.minimum.at(best, r, np.minimum(f1, f2))
+    return np.minimum(best, reach / np.sqrt(2))
+
+
 def voronoi(
     px,
     py,
@@ -254,7 +359,10 @@ def voronoi(
                     check,
                 )
             else:
-                raise ValueError("edge is not defined for minkowski")
+                ox, oy = _site_offsets(h, jitter)  # relative to the point's cell
+                res = _edge_minkowski(
+                    x - cx, y - cy, oa[None, :] + ox, ob[None, :] + oy, order, exponent, check
+                )
             assert not check or (d1 + 2 * res < bound).all(), "window too small for edge"
         elif output == "smooth_f1":
             if smoothness == 0:
