@@ -62,9 +62,9 @@
 // ---- private --------------------------------------------------------------------------------
 
 // A monotone "key" of the distance: d^2 (euclidean), d itself (the others). Minkowski is
-// evaluated as d = M (1 + (m / M)^e)^(1/e) with M = max(|dx|, |dy|), m = min: the same two
-// powers per site as |dx|^e + |dy|^e, but nothing underflows (0.05^30 is below float's range,
-// and F1 came out 0 at exponent 30).
+// evaluated as d = M (1 + (m / M)^e)^(1/e) with M = max(|dx|, |dy|), m = min
+// (minkowski_edge.cl): the same two powers per site as |dx|^e + |dy|^e, but nothing
+// underflows (0.05^30 is below float's range, and F1 came out 0 at exponent 30).
 inline realv _tl_vor_key(realv dx, realv dy, int metric, real_t e)
 {
     realv ax = TL_FABS(dx), ay = TL_FABS(dy);
@@ -72,12 +72,10 @@ inline realv _tl_vor_key(realv dx, realv dy, int metric, real_t e)
         return dx * dx + dy * dy;
     if (metric == TL_VORONOI_MANHATTAN)
         return ax + ay;
-    realv big = TL_SELECT(ax, ay, ay > ax);
     if (metric == TL_VORONOI_CHEBYSHEV)
-        return big;
-    realv small = TL_SELECT(ay, ax, ay > ax);
-    realv ratio = TL_SELECT(small / big, (realv)((real_t)0), big == (real_t)0);
-    return big * tl_pow_pos((real_t)1 + tl_pow_pos(ratio, e), (real_t)1 / e);
+        return TL_SELECT(ax, ay, ay > ax);
+    realv gx, gy;  // unused: the compiler drops the gradient
+    return _tl_mk_rho_grad(dx, dy, e, &gx, &gy);
 }
 
 inline realv _tl_vor_key_of(realv d, int metric)
@@ -303,6 +301,35 @@ inline void _tl_vor_edge_ring(const _tl_vor_point *q, const _tl_vor_best *best, 
     }
 }
 
+// One site of the minkowski edge pass: its offset from s_1, the distance from p to the
+// midpoint of the two (on their bisector), and its lower bound (d_k - d_1) / 2 (INFINITY for
+// s_1 itself); a tie at p (d_k <= d_1) sets E to 0, since p is then on the border.
+inline realv _tl_vor_mink_site(const _tl_vor_point *q, const _tl_vor_best *best, int a, int b,
+                               real_t e, realv d1, realv *dx, realv *dy, realv *mid, realv *E)
+{
+    realv sx, sy;
+    uintv h;
+    _tl_vor_site(q, a, b, &sx, &sy, &h);
+    rmaskv other = TL_RMASK((intv)(64 * b + a) != best->t1);
+    realv dk = _tl_vor_key(sx - q->fx, sy - q->fy, TL_VORONOI_MINKOWSKI, e);
+    realv mx = (real_t)0.5 * (sx + best->s1x), my = (real_t)0.5 * (sy + best->s1y);
+    *mid = _tl_vor_key(mx - q->fx, my - q->fy, TL_VORONOI_MINKOWSKI, e);
+    *E = TL_SELECT(*E, (realv)((real_t)0), other && dk <= d1);
+    *dx = sx - best->s1x;
+    *dy = sy - best->s1y;
+    return TL_SELECT((realv)((real_t)INFINITY), (real_t)0.5 * (dk - d1), other);
+}
+
+// Lower E to the distance to the border with the site at offset (dx, dy) where `need`.
+inline void _tl_vor_mink_search(const _tl_vor_point *q, const _tl_vor_best *best, real_t e,
+                                realv dx, realv dy, rmaskv need, realv *E)
+{
+    realv bound = TL_SELECT((realv)((real_t)1), *E, *E > (real_t)0);  // E = 0: not needed
+    realv dist = _tl_vor_edge_minkowski(q->fx - best->s1x, q->fy - best->s1y, dx, dy, e,
+                                        bound);
+    *E = TL_SELECT(*E, TL_FMIN(*E, dist), need);
+}
+
 // Edge pass under minkowski(e), 1 < e <= 32. Every bisector holds the midpoint of its two
 // sites, so the nearest midpoint of s_1 and a 3x3 site bounds the edge from above (E). Then
 // the 3x3 sites get the one-dimensional search of minkowski_edge.cl in the order of their
@@ -312,26 +339,13 @@ inline realv _tl_vor_edge_minkowski_pass(const _tl_vor_point *q, const _tl_vor_b
                                          real_t e, realv d1)
 {
     const realv inf = (realv)((real_t)INFINITY);
-    realv px = q->fx - best->s1x, py = q->fy - best->s1y;
     realv E = inf;
     realv ox[9], oy[9], low[9];
-    int n = 0;
-    for (int b2 = -1; b2 <= 1; ++b2) {  // the 3x3 block
-        for (int a2 = -1; a2 <= 1; ++a2) {
-            realv sx, sy;
-            uintv h;
-            _tl_vor_site(q, a2, b2, &sx, &sy, &h);
-            rmaskv other = TL_RMASK((intv)(64 * b2 + a2) != best->t1);
-            realv mx = (real_t)0.5 * (sx + best->s1x), my = (real_t)0.5 * (sy + best->s1y);
-            realv dm = _tl_vor_key(mx - q->fx, my - q->fy, TL_VORONOI_MINKOWSKI, e);
-            E = TL_SELECT(E, TL_FMIN(E, dm), other);
-            realv dk = _tl_vor_key(sx - q->fx, sy - q->fy, TL_VORONOI_MINKOWSKI, e);
-            E = TL_SELECT(E, (realv)((real_t)0), other && dk <= d1);  // a tie: on the border
-            ox[n] = sx - best->s1x;
-            oy[n] = sy - best->s1y;
-            low[n] = TL_SELECT(inf, (real_t)0.5 * (dk - d1), other);
-            ++n;
-        }
+    for (int i = 0; i < 9; ++i) {  // the 3x3 block
+        realv mid;
+        low[i] =
+            _tl_vor_mink_site(q, best, i % 3 - 1, i / 3 - 1, e, d1, &ox[i], &oy[i], &mid, &E);
+        E = TL_SELECT(E, TL_FMIN(E, mid), low[i] < inf);
     }
     for (int j = 0; j < 9; ++j) {
         realv lb = low[0], dx = ox[0], dy = oy[0];
@@ -348,27 +362,17 @@ inline realv _tl_vor_edge_minkowski_pass(const _tl_vor_point *q, const _tl_vor_b
             break;
         for (int i = 0; i < 9; ++i)
             low[i] = TL_SELECT(low[i], inf, TL_RMASK(at == i));
-        realv bound = TL_SELECT((realv)((real_t)1), E, E > (real_t)0);
-        realv dist = _tl_vor_edge_minkowski(px, py, dx, dy, e, bound);
-        E = TL_SELECT(E, TL_FMIN(E, dist), need);
+        _tl_vor_mink_search(q, best, e, dx, dy, need, &E);
     }
     for (int r = 2; r < _TL_VOR_MAX_RING; ++r) {
         if (!_TL_ANY(d1 + (real_t)2 * E >= _tl_vor_bound(q, r)))
             break;
         _TL_VOR_FOR_RING(r, a, b) {
-            realv sx, sy;
-            uintv h;
-            _tl_vor_site(q, a, b, &sx, &sy, &h);
-            rmaskv other = TL_RMASK((intv)(64 * b + a) != best->t1);
-            realv dk = _tl_vor_key(sx - q->fx, sy - q->fy, TL_VORONOI_MINKOWSKI, e);
-            E = TL_SELECT(E, (realv)((real_t)0), other && dk <= d1);
-            rmaskv need = other && (real_t)0.5 * (dk - d1) < E;
-            if (_TL_ANY(need)) {
-                realv bound = TL_SELECT((realv)((real_t)1), E, E > (real_t)0);
-                realv dist = _tl_vor_edge_minkowski(px, py, sx - best->s1x, sy - best->s1y,
-                                                    e, bound);
-                E = TL_SELECT(E, TL_FMIN(E, dist), need);
-            }
+            realv dx, dy, mid;  // mid: unused here, dropped by the compiler
+            realv lb = _tl_vor_mink_site(q, best, a, b, e, d1, &dx, &dy, &mid, &E);
+            rmaskv need = lb < E;
+            if (_TL_ANY(need))
+                _tl_vor_mink_search(q, best, e, dx, dy, need, &E);
         }
     }
     return E;

@@ -282,6 +282,12 @@ inline realv _tl_mk_refine(const _tl_mk_pair *k, _tl_mk_sample a, _tl_mk_sample 
     return best;
 }
 
+// dir (|t|^e - |t - b|^e - rhs): increasing in t once dir = sign(b)
+inline realv _tl_mk_kink_f(realv t, realv b, realv rhs, realv dir, real_t e)
+{
+    return dir * (tl_pow_pos(TL_FABS(t), e) - tl_pow_pos(TL_FABS(t - b), e) - rhs);
+}
+
 // Below e = 2 the norm's curvature gathers where a component of its argument is 0, so the
 // bisector bends sharply where it crosses the four lines through s_1 and s_k parallel to the
 // axes (manhattan's bisector has its corners there), and a bend can hide between two lines
@@ -297,16 +303,14 @@ inline realv _tl_mk_kink_w(const _tl_mk_pair *k, realv b, realv c, real_t sign, 
     const real_t e = k->e;
     realv rhs = sign * tl_pow_pos(TL_FABS(c), e);
     realv lo = tp - R, hi = tp + R;
-    // orient so that the function increases from lo to hi
     realv dir = TL_SELECT((realv)((real_t)1), (realv)((real_t)-1), b < (real_t)0);
-    realv flo = dir * (tl_pow_pos(TL_FABS(lo), e) - tl_pow_pos(TL_FABS(lo - b), e) - rhs);
-    realv fhi = dir * (tl_pow_pos(TL_FABS(hi), e) - tl_pow_pos(TL_FABS(hi - b), e) - rhs);
-    *found = flo < (real_t)0 && fhi >= (real_t)0;
+    *found = _tl_mk_kink_f(lo, b, rhs, dir, e) < (real_t)0 &&
+             _tl_mk_kink_f(hi, b, rhs, dir, e) >= (real_t)0;
     for (int it = 0; it < 26; ++it) {
         realv mid = (real_t)0.5 * (lo + hi);
-        realv f = dir * (tl_pow_pos(TL_FABS(mid), e) - tl_pow_pos(TL_FABS(mid - b), e) - rhs);
-        lo = TL_SELECT(lo, mid, f < (real_t)0);
-        hi = TL_SELECT(mid, hi, f < (real_t)0);
+        rmaskv below = _tl_mk_kink_f(mid, b, rhs, dir, e) < (real_t)0;
+        lo = TL_SELECT(lo, mid, below);
+        hi = TL_SELECT(mid, hi, below);
     }
     realv t = (real_t)0.5 * (lo + hi);
     // the crossing o + t (tx, ty), in the frame of the midpoint
@@ -351,8 +355,8 @@ inline realv _tl_vor_edge_minkowski(realv px, realv py, realv dx, realv dy, real
     best = TL_FMIN(best, _tl_mk_refine(&k, fine.a2, fine.b2, fine.score2));
     if (e < (real_t)2) {
         // nine lines over two coarse intervals each side of every crossing of the lines
-        // x = s_1x, y = s_1y, x = s_kx, y = s_ky (the bends lie near, not on, them); the best
-        // bracket among them is refined
+        // x = s_1x, y = s_1y, x = s_kx, y = s_ky (the bends lie near, not on, them); the two
+        // best brackets among them are refined
         _tl_mk_brackets bends;
         _tl_mk_no_brackets(&bends);
         const realv zero = (realv)((real_t)0), one = (realv)((real_t)1);
