@@ -235,24 +235,23 @@ def _edge_minkowski_pairs(px, py, ax, ay, bx, by, reach, e):
     s_p = (px - mx) * ux + (py - my) * uy  # p in the frame (along u, along the normal)
     w_p = (py - my) * ux - (px - mx) * uy
 
-    def crossing(w, s_p, ux, uy, mx, my, ax, ay, bx, by, reach):
-        lo, hi = s_p - reach, s_p + reach
+    def distance(w, rows):
+        """H at lines w (one row per pair in ``rows``): bisect each line for the crossing."""
+        s0, u, v, cx, cy, r = (a[rows, None] for a in (s_p, ux, uy, mx, my, reach))
+        lo, hi = s0 - r, s0 + r
         for _ in range(56):  # the bracket ends below 2^-54 of its width
             mid = (lo + hi) / 2
-            qx, qy = mx + mid * ux - w * uy, my + mid * uy + w * ux
-            inside = _mink_farther_from_first(qx, qy, ax, ay, bx, by, e)
+            qx, qy = cx + mid * u - w * v, cy + mid * v + w * u
+            inside = _mink_farther_from_first(
+                qx, qy, ax[rows, None], ay[rows, None], bx[rows, None], by[rows, None], e
+            )
             lo, hi = np.where(inside, lo, mid), np.where(inside, mid, hi)
-        return mx + hi * ux - w * uy, my + hi * uy + w * ux
-
-    cols = [v[:, None] for v in (s_p, ux, uy, mx, my, ax, ay, bx, by, reach, px, py)]
-
-    def distance(w, args):
-        qx, qy = crossing(w, *args[:-2])
-        return _mink_rho(qx - args[-2], qy - args[-1], e)
+        qx, qy = cx + hi * u - w * v, cy + hi * v + w * u
+        return _mink_rho(qx - px[rows, None], qy - py[rows, None], e)
 
     offsets = np.linspace(-1, 1, _MINK_LINES)
     w = w_p[:, None] + reach[:, None] * offsets
-    h = distance(w, cols)
+    h = distance(w, slice(None))
     best = h.min(axis=1)
     local = np.zeros(h.shape, bool)
     local[:, 1:-1] = (h[:, 1:-1] <= h[:, :-2]) & (h[:, 1:-1] <= h[:, 2:])
@@ -260,16 +259,15 @@ def _edge_minkowski_pairs(px, py, ax, ay, bx, by, reach, e):
     if r.size:
         step = 2 * reach[r] / (_MINK_LINES - 1)
         lo, hi = w[r, c] - step, w[r, c] + step
-        sub = [v[r] for v in cols]
         golden = (np.sqrt(5) - 1) / 2
         x1, x2 = hi - golden * (hi - lo), lo + golden * (hi - lo)
-        f1, f2 = distance(x1[:, None], sub)[:, 0], distance(x2[:, None], sub)[:, 0]
+        f1, f2 = distance(x1[:, None], r)[:, 0], distance(x2[:, None], r)[:, 0]
         for _ in range(60):  # the interval shrinks to 3e-13 of its width
             left = f1 < f2
             lo, hi = np.where(left, lo, x1), np.where(left, x2, hi)
             n1 = np.where(left, hi - golden * (hi - lo), x2)
             n2 = np.where(left, x1, lo + golden * (hi - lo))
-            fn = distance(np.where(left, n1, n2)[:, None], sub)[:, 0]
+            fn = distance(np.where(left, n1, n2)[:, None], r)[:, 0]
             f1, f2 = np.where(left, fn, f2), np.where(left, f1, fn)
             x1, x2 = n1, n2
         np.minimum.at(best, r, np.minimum(f1, f2))
