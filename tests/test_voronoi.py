@@ -16,6 +16,9 @@ ATOL = 2e-6  # float32 distances (lattice units, values up to ~2) vs float64
 # at e = 0.25, <= 8e-6 from e = 0.7 to 30 (float32; precision="float64": 6e-8)
 ATOL_MINKOWSKI = 3e-5
 RTOL_MINKOWSKI = 3e-4
+# the minkowski edge (a search along each bisector, float32): measured max 2.0e-6 over
+# 25,500 random points at exponents 1.02 to 32 (kernels/voronoi/minkowski_edge.cl)
+ATOL_MINKOWSKI_EDGE = 3e-6
 GAP = 1e-5  # nearest sites closer than this in distance may swap under float32 rounding
 
 rng = np.random.default_rng(20261214)
@@ -201,7 +204,7 @@ def test_minkowski_edges_match_brute_force(exponent, jitter):
     kw = {"seed": 23, "jitter": jitter, "metric": "minkowski", "exponent": exponent}
     got = tl.voronoi(output="edge", **kw).sample(xs, ys)
     want = vref.voronoi(xs, ys, output="edge", **kw)
-    assert_allclose(got, want, rtol=0, atol=3e-6)
+    assert_allclose(got, want, rtol=0, atol=ATOL_MINKOWSKI_EDGE)
     assert (want > 0.05).mean() > 0.5  # not a test of zeros
 
 
@@ -211,7 +214,8 @@ def test_minkowski_edge_at_huge_coordinates_and_its_closed_form_cases():
     field = tl.voronoi(output="edge", **kw)
     for offset in (0.0, 3e8):
         want = vref.voronoi(xs + offset, ys - offset, output="edge", **kw)
-        assert_allclose(field.sample(xs + offset, ys - offset), want, rtol=0, atol=3e-6)
+        got = field.sample(xs + offset, ys - offset)
+        assert_allclose(got, want, rtol=0, atol=ATOL_MINKOWSKI_EDGE)
     # exponents 1 and 2 are manhattan and euclidean, and take their closed forms
     xs, ys = _points(3000, seed=61)
     for exponent, metric in ((1.0, "manhattan"), (2.0, "euclidean")):
