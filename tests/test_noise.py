@@ -395,3 +395,85 @@ def test_positions_beyond_the_split_limit_clamp_like_the_reference():
         got = field.sample(xs, ys)
         assert np.isfinite(got).all()
         assert_allclose(got, want, rtol=0, atol=1e-6)
+
+
+# ---- uniform axes: the scalar twins give the per-lane bits -----------------------------------
+
+
+def _grid_points(region, nan_row):
+    x0, y0, x1, y1 = region
+    xs = x0 + (np.arange(64) + 0.5) * ((x1 - x0) / 64)
+    ys = y0 + (np.arange(64) + 0.5) * ((y1 - y0) / 64)
+    X, Y = np.meshgrid(xs, ys)
+    if nan_row:
+        Y[5] = np.nan
+    return X, Y
+
+
+def _uniform_axis_fields():
+    x, y = tl.coords()
+    return [
+        tl.perlin(scale=10, seed=3),
+        tl.perlin(scale=6, seed=4, at=(x, y, 0.37)),
+        tl.perlin(scale=6, seed=4, at=(y, 0.61, x)),
+        tl.value_noise(scale=7, seed=5),
+        tl.value_noise(scale=7, seed=5, at=(x, y, -0.37)),
+        tl.white_noise(scale=9, seed=6),
+        tl.white_noise(scale=9, seed=6, at=(x, 0.2, y)),
+        tl.fbm(tl.perlin(scale=5, seed=7), octaves=6),
+        tl.ridged(tl.perlin(scale=5, seed=7, at=(x, y, 0.3)), octaves=5),
+        tl.fbm(tl.perlin(scale=4, seed=8, tileable=True), octaves=3),
+    ]
+
+
+@pytest.mark.parametrize(
+    "region", [(0.0, 0.0, 1.0, 1.0), (-3.7, -2.2, -1.1, 0.4), (1e8, 1e8, 1e8 + 0.5, 1e8 + 2)]
+)
+@pytest.mark.parametrize("precision", ["float32", "fast", "float64"])
+def test_uniform_axes_give_the_per_lane_bits(region, precision):
+    # A render's y (and a numeric z) is the same in every lane of a work-item; such an axis is
+    # split, hashed and faded once by scalar twins of the vector code (common/lattice.cl).
+    # Sampled row by row, every vector of points shares one y (the twins); column by column,
+    # the lanes differ (the vector code). Both must give the render's bits, NaN rows included.
+    for field in _uniform_axis_fields():
+        for nan_row in (False, True):
+            X, Y = _grid_points(region, nan_row)
+            by_rows = field.sample(X.ravel(), Y.ravel(), precision=precision).reshape(64, 64)
+            by_columns = field.sample(X.T.ravel(), Y.T.ravel(), precision=precision)
+            assert_array_equal(by_rows, by_columns.reshape(64, 64).T, err_msg=field.describe())
+            # runs of 5 equal y: vectors whose lanes agree only in part
+            X5, Y5 = X[:, :5], Y[:, :5]
+            runs = field.sample(X5.ravel(), Y5.ravel(), precision=precision).reshape(64, 5)
+            assert_array_equal(runs, by_rows[:, :5], err_msg=field.describe())
+        rendered = field.render((64, 64), region=region, precision=precision)
+        X, Y = _grid_points(region, False)
+        by_rows = field.sample(X.ravel(), Y.ravel(), precision=precision).reshape(64, 64)
+        assert_array_equal(rendered, by_rows, err_msg=field.describe())
+
+
+@pytest.mark.parametrize(
+    "device", [{"fp64": False}, {"vector_width": 8}, {"vector_width": 4, "fp64": False}]
+)
+def test_uniform_axes_on_other_devices(monkeypatch, device):
+    # devices without fp64 split float coordinates, and narrower vectors reduce the lanes'
+    # comparison differently: their scalar twins must agree as well
+    import dataclasses
+
+    import texlib.field as field_module
+
+    real_facts = field_module.context_facts
+    monkeypatch.setattr(
+        field_module, "context_facts", lambda ctx: dataclasses.replace(real_facts(ctx), **device)
+    )
+    for field in _uniform_axis_fields():
+        source = tl.show_source(field)
+        if "vector_width" in device:
+            assert f"#define TL_W {device['vector_width']}" in source
+        assert f"#define TL_COORD_DOUBLE {int(device.get('fp64', True))}" in source
+        for region in [(0.1234, -0.77, 1.3, 0.61), (-3e4, 2e4, -3e4 + 1, 2e4 + 3)]:
+            X, Y = _grid_points(region, True)
+            by_rows = field.sample(X.ravel(), Y.ravel()).reshape(64, 64)
+            by_columns = field.sample(X.T.ravel(), Y.T.ravel()).reshape(64, 64).T
+            assert_array_equal(by_rows, by_columns, err_msg=field.describe())
+            runs = field.sample(X[:, :5].ravel(), Y[:, :5].ravel()).reshape(64, 5)
+            assert_array_equal(runs, by_rows[:, :5], err_msg=field.describe())

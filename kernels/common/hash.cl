@@ -13,24 +13,36 @@
 #define TL_PY 0x85EBCA77u
 #define TL_PZ 0xC2B2AE3Du
 
-#define _TL_DEFINE_MIX(name, type)                                                            \
-    inline type name(type h)                                                                  \
+// mix(h) = rest(fold(h)) with fold(h) = h ^ (h >> 16). fold is linear over XOR, fold(a ^ b) =
+// fold(a) ^ fold(b), so a noise folds each axis's hash terms once (common/lattice.cl, tl_axis)
+// and each corner costs rest(fold(hx) ^ fold(hy)): the same value as mix(hx ^ hy).
+#define _TL_DEFINE_MIX(suffix, type)                                                          \
+    inline type tl_hash_fold##suffix(type h)                                                  \
     {                                                                                         \
-        h ^= h >> 16;                                                                         \
+        return h ^ (h >> 16);                                                                 \
+    }                                                                                         \
+    inline type tl_hash_rest##suffix(type h)                                                  \
+    {                                                                                         \
         h *= 0x7FEB352Du;                                                                     \
         h ^= h >> 15;                                                                         \
         h *= 0x846CA68Bu;                                                                     \
         h ^= h >> 16;                                                                         \
         return h;                                                                             \
+    }                                                                                         \
+    inline type tl_hash_mix##suffix(type h)                                                   \
+    {                                                                                         \
+        return tl_hash_rest##suffix(tl_hash_fold##suffix(h));                                 \
     }
 
 // Scalar mix, for seeds (uniform across the work-item).
-_TL_DEFINE_MIX(tl_hash_mix1, uint)
+_TL_DEFINE_MIX(1, uint)
 
 #if TL_W > 1
 // Vector mix, for per-pixel lattice hashes.
-_TL_DEFINE_MIX(tl_hash_mixv, uintv)
+_TL_DEFINE_MIX(v, uintv)
 #else
+#define tl_hash_foldv tl_hash_fold1
+#define tl_hash_restv tl_hash_rest1
 #define tl_hash_mixv tl_hash_mix1
 #endif
 

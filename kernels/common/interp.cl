@@ -2,22 +2,25 @@
 
 #include "common/types.cl"
 
-inline realv _tl_fade5_poly(realv t)
-{
-    return t * t * t * (t * (t * (real_t)6 - (real_t)15) + (real_t)10);
-}
-
 // Quintic fade 6t^5 - 15t^4 + 10t^3 (improved Perlin noise): C2, fade(0)=0, fade(1)=1.
 // Near t = 1 the polynomial cancels (6 - 15 + 10 = 1) and loses ~20 bits of float; the fade
 // is symmetric, fade(t) = 1 - fade(1 - t), and 1 - t is exact for t >= 0.5, so the upper half
 // is evaluated from its mirror. This took 2D Perlin's max error from 1.6e-6 to ~3e-7.
-inline realv tl_fade5(realv t)
-{
-    rmaskv upper = t > (real_t)0.5;
-    realv s = TL_SELECT(t, (real_t)1 - t, upper);
-    realv f = _tl_fade5_poly(s);
-    return TL_SELECT(f, (real_t)1 - f, upper);
-}
+// tl_fade5 takes a vector, tl_fade5_1 one value (a uniform axis: common/lattice.cl).
+#define _TL_DEFINE_FADE5(name, type)                                                          \
+    inline type name(type t)                                                                  \
+    {                                                                                         \
+        const type s = t > (real_t)0.5 ? (real_t)1 - t : t;                                   \
+        const type f = s * s * s * (s * (s * (real_t)6 - (real_t)15) + (real_t)10);           \
+        return t > (real_t)0.5 ? (real_t)1 - f : f;                                           \
+    }
+
+_TL_DEFINE_FADE5(tl_fade5, realv)
+#if TL_W > 1
+_TL_DEFINE_FADE5(tl_fade5_1, real_t)
+#else
+#define tl_fade5_1 tl_fade5
+#endif
 
 inline realv tl_lerp(realv a, realv b, realv t)
 {

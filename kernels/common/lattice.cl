@@ -8,27 +8,56 @@
 // only the fraction is rounded to real_t, so a lattice position of 1e9 keeps as many fraction
 // bits as one near the origin.
 //
-// Speed: PoCL's double floor() and fabs() are out-of-line library calls that run at a
-// fraction of the vector rate. With double coordinates the split rounds by the magic number
-// M = 1.5 2^52: for |p| <= L, s = p + M lies in [2^52, 2^53), where doubles are spaced 1 and
-// the mantissa bits hold 2^51 + round(p), so bits(s) - bits(M) is r = round(p) as an int64
-// (taken from the bits because relaxed math would fold s - M back to p), d = p - r is exact,
-// and where r > p, floor is r - 1 and f = d + 1. A few vector instructions, no int64
-// saturation: fBm-8 ran 12-17% faster than with the saturating truncation this replaced (2D
-// Perlin 0-5%; A/B in one process on PoCL, identical output). A NaN position gives a NaN
-// fraction. Float coordinates (devices without fp64) take a truncation: i = trunc(p), d = p -
-// i exact, negative d means floor = i - 1 and f = d + 1. The cell wraps modulo 2^32: the
-// untiled lattice has period 2^32. Tiled positions are first reduced to (-P, P) by an exact
-// p - P trunc(p / P) (|p| < 2^53), then the cells are wrapped in integer arithmetic.
+// Speed: PoCL's floor() and fabs() are out-of-line library calls that run at a fraction of the
+// vector rate. Where the compiler has clang's __builtin_elementwise_floor (PoCL's does), the
+// split is floor(p) in one vector instruction, f = p - floor(p) (exact), cell = the low 32
+// bits of floor(p). Otherwise double coordinates round by the magic number M = 1.5 2^52: for
+// |p| <= L, s = p + M lies in [2^52, 2^53), where doubles are spaced 1 and the mantissa bits
+// hold 2^51 + round(p), so bits(s) - bits(M) is r = round(p) as an int64 (taken from the bits
+// because relaxed math would fold s - M back to p), d = p - r is exact, and where r > p,
+// floor is r - 1 and f = d + 1. Both give fl64(p - floor(p)) and the same cell, bit for bit;
+// a NaN position gives a NaN fraction and cell 0. Float coordinates (devices without fp64)
+// take a truncation: i = trunc(p), d = p - i exact, negative d means floor = i - 1 and f =
+// d + 1. The cell wraps modulo 2^32: the untiled lattice has period 2^32. Tiled positions
+// are first reduced to (-P, P) by an exact p - P trunc(p / P) (|p| < 2^53), then the cells
+// are wrapped in integer arithmetic.
+//
+// Uniform axes (tl_axis): on a render's grid, y is the same in all TL_W lanes of a work-item,
+// and so is a numeric z. Such an axis is split, hashed and faded once, in scalar code, by
+// twins of the vector functions that perform the same operations (so the same bits); that
+// takes 20-40 vector instructions off every 2D (3D) noise evaluation.
 
 #include "common/hash.cl"
+#include "common/interp.cl"
 
 // 2^51 - 1: p + M then keeps the exponent of M, 2^52 (its bits minus M's are round(p))
 #define _TL_SPLIT_LIMIT 0x1.ffffffffffffcp50
 
 // Floor split of p (|p| <= 2^51 - 1, or NaN): cell (as a wrapping uint) and fraction.
-#if TL_COORD_DOUBLE
-inline void _tl_split(coordv p, uintv *cell, realv *f)
+#if defined(__has_builtin)
+#if __has_builtin(__builtin_elementwise_floor)
+#define _TL_HAS_FLOOR 1
+#endif
+#if __has_builtin(__builtin_floor)
+#define _TL_FLOOR1(x) __builtin_floor(x)  // inline, where PoCL's floor() is a library call
+#define _TL_FLOORF1(x) __builtin_floorf(x)
+#endif
+#endif
+#ifndef _TL_FLOOR1
+#define _TL_FLOOR1(x) floor(x)
+#define _TL_FLOORF1(x) floor(x)
+#endif
+
+#if TL_COORD_DOUBLE && _TL_HAS_FLOOR
+TL_INLINE void _tl_split(coordv p, uintv *cell, realv *f)
+{
+    const coordv fl = __builtin_elementwise_floor(p);
+    *f = TL_REAL(p - fl);
+    const uintv low = TL_CONVERT(uint, TL_CONVERT(long, fl));
+    *cell = TL_SELECT(low, (uintv)0u, TL_CONVERT(int, p != p));  // NaN: cell 0
+}
+#elif TL_COORD_DOUBLE
+TL_INLINE void _tl_split(coordv p, uintv *cell, realv *f)
 {
     const coord_t magic = 0x1.8p52;
     // r from the bits, not as s - M, which relaxed math would fold back to p
@@ -42,7 +71,7 @@ inline void _tl_split(coordv p, uintv *cell, realv *f)
     *f = TL_REAL(d);
 }
 #else
-inline void _tl_split(coordv p, uintv *cell, realv *f)
+TL_INLINE void _tl_split(coordv p, uintv *cell, realv *f)
 {
     longv i = TL_CONVERT_SAT(long, p);
     realv d = TL_REAL(p - TL_COORD(i));
@@ -53,7 +82,7 @@ inline void _tl_split(coordv p, uintv *cell, realv *f)
 #endif
 
 // Positions clamped to +-(2^51 - 1) (NaN passes), then split.
-inline void _tl_split_clamped(coordv p, uintv *cell, realv *f)
+TL_INLINE void _tl_split_clamped(coordv p, uintv *cell, realv *f)
 {
 #if TL_COORD_DOUBLE
     p = TL_SELECT(p, (coordv)_TL_SPLIT_LIMIT, p > (coord_t)_TL_SPLIT_LIMIT);
@@ -77,7 +106,7 @@ inline coordv tl_floor_coord(coordv p)
 }
 
 // Tiled: cell of p modulo period (an integer in [1, 2^31]) in [0, period).
-inline void _tl_split_tiled(coordv p, coord_t period, uintv *cell, realv *f)
+TL_INLINE void _tl_split_tiled(coordv p, coord_t period, uintv *cell, realv *f)
 {
     coordv q = TL_COORD(TL_CONVERT_SAT(long, p / period));
     // clamped: beyond the supported |p| < 2^53 the quotient may saturate, and the reduced
@@ -95,7 +124,7 @@ inline uintv _tl_next(uintv cell, coord_t period)
 }
 
 // Cells cell and cell+1 of p (wrapped when period > 0) and the fraction.
-inline void tl_lattice2(coordv p, coord_t period, uintv *c0, uintv *c1, realv *f)
+TL_INLINE void tl_lattice2(coordv p, coord_t period, uintv *c0, uintv *c1, realv *f)
 {
     if (period > (coord_t)0)
         _tl_split_tiled(p, period, c0, f);
@@ -120,7 +149,7 @@ inline void tl_lattice4(coordv p, coord_t period, uintv *cm, uintv *c0, uintv *c
 // so neighbours cost an add instead of a multiply (vector integer multiplies are the slowest
 // instructions in these kernels); tiled cells wrap, so they are multiplied.
 
-inline void tl_lattice2h(coordv p, coord_t period, uint prime, uintv *h0, uintv *h1, realv *f)
+TL_INLINE void tl_lattice2h(coordv p, coord_t period, uint prime, uintv *h0, uintv *h1, realv *f)
 {
     uintv c0, c1;
     tl_lattice2(p, period, &c0, &c1, f);
@@ -145,26 +174,88 @@ inline void tl_lattice4h(coordv p, coord_t period, uint prime, uintv *hm, uintv 
     }
 }
 
-// The corner hash terms of a 2D (3D) lattice position and its fractions, mix(seed) folded
-// into the last axis' terms, so a corner's hash2 (hash3) is mix(hx ^ hy (^ hz)) (spec 2).
-inline void tl_corner_terms2(coordv px, coordv py, uint seed, coord_t period, uintv *hx0,
-                             uintv *hx1, uintv *hy0, uintv *hy1, realv *fx, realv *fy)
+// ---- one axis of a noise ----------------------------------------------------------------------
+
+#if TL_W == 1
+#define _TL_LANE0(v) (v)
+#else
+#define _TL_LANE0(v) ((v).s0)
+#endif
+
+// 1 when every lane of p has lane 0's bits (TL_W == 1: always).
+#if TL_COORD_DOUBLE
+#define _TL_BITS_T ulong
+#else
+#define _TL_BITS_T uint
+#endif
+#define _TL_BITS(n) TL_CAT(_TL_BITS_T, n)
+inline int _tl_uniform(coordv p)
 {
-    tl_lattice2h(px, period, TL_PX, hx0, hx1, fx);
-    tl_lattice2h(py, period, TL_PY, hy0, hy1, fy);
-    uint s = tl_hash_mix1(seed);
-    *hy0 ^= s;
-    *hy1 ^= s;
+#if TL_W == 1
+    return 1;
+#else
+    const TL_V(_TL_BITS_T) d = TL_AS(_TL_BITS_T, p) ^ TL_CAT(as_, _TL_BITS_T)(_TL_LANE0(p));
+    // an OR tree over halves: any() would be an out-of-line library call
+#if TL_W == 16
+    const _TL_BITS(8) d8 = d.lo | d.hi;
+#elif TL_W == 8
+    const _TL_BITS(8) d8 = d;
+#endif
+#if TL_W >= 8
+    const _TL_BITS(4) d4 = d8.lo | d8.hi;
+#elif TL_W == 4
+    const _TL_BITS(4) d4 = d;
+#endif
+#if TL_W >= 4
+    const _TL_BITS(2) d2 = d4.lo | d4.hi;
+#else
+    const _TL_BITS(2) d2 = d;
+#endif
+    return (d2.s0 | d2.s1) == 0;
+#endif
 }
 
-inline void tl_corner_terms3(coordv px, coordv py, coordv pz, uint seed, coord_t period,
-                             uintv *hx0, uintv *hx1, uintv *hy0, uintv *hy1, uintv *hz0,
-                             uintv *hz1, realv *fx, realv *fy, realv *fz)
+// The scalar twin of _tl_split_clamped, for uniform axes. Any exact floor gives its bits: the
+// vector splits all return fl(p - floor(p)) and the low 32 bits of floor(p), with the same
+// clamping, and NaN gives cell 0 and a NaN fraction.
+inline void _tl_split_clamped1(coord_t p, uint *cell, real_t *f)
 {
-    tl_lattice2h(px, period, TL_PX, hx0, hx1, fx);
-    tl_lattice2h(py, period, TL_PY, hy0, hy1, fy);
-    tl_lattice2h(pz, period, TL_PZ, hz0, hz1, fz);
-    uint s = tl_hash_mix1(seed);
-    *hz0 ^= s;
-    *hz1 ^= s;
+#if TL_COORD_DOUBLE
+    p = p > (coord_t)_TL_SPLIT_LIMIT ? (coord_t)_TL_SPLIT_LIMIT : p;
+    p = p < (coord_t)(-_TL_SPLIT_LIMIT) ? (coord_t)(-_TL_SPLIT_LIMIT) : p;
+    const coord_t fl = _TL_FLOOR1(p);
+    *f = (real_t)(p - fl);
+    *cell = p != p ? 0u : (uint)(long)fl;
+#else
+    const int high = p >= 0x1p51f, low = p <= -0x1p51f;
+    const coord_t q = high || low ? 0.0f : p;
+    const coord_t fl = _TL_FLOORF1(q);
+    *f = q - fl;
+    *cell = high ? 0xFFFFFFFFu : low ? 1u : q != q ? 0u : (uint)(long)fl;
+#endif
+}
+
+// One axis of a lattice position for the noises: the hash terms of the cells either side of p
+// (cell * prime ^ salt, through mix's first step: common/hash.cl), the fraction f and its
+// weight w: Perlin's quintic fade when fade is 1, else f (a compile-time constant). An
+// untiled p whose lanes are all equal takes the scalar twins (same bits, one lane's work).
+TL_INLINE void tl_axis(coordv p, coord_t period, uint prime, uint salt, int fade, uintv *h0,
+                       uintv *h1, realv *f, realv *w)
+{
+    if (period <= (coord_t)0 && _tl_uniform(p)) {
+        uint cell;
+        real_t f1;
+        _tl_split_clamped1(_TL_LANE0(p), &cell, &f1);
+        const uint a = cell * prime;
+        *h0 = (uintv)(tl_hash_fold1(a ^ salt));
+        *h1 = (uintv)(tl_hash_fold1((a + prime) ^ salt));
+        *f = (realv)(f1);
+        *w = (realv)(fade ? tl_fade5_1(f1) : f1);
+        return;
+    }
+    uintv a, b;
+    tl_lattice2h(p, period, prime, &a, &b, f);
+    *h0 = tl_hash_foldv(a ^ salt);
+    *h1 = tl_hash_foldv(b ^ salt);
+    *w = fade ? tl_fade5(*f) : *f;
 }

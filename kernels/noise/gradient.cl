@@ -53,34 +53,32 @@ inline realv _tl_grad3(uintv h, realv x, realv y, realv z)
 TL_INLINE realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1;
-    realv fx, fy;
-    tl_corner_terms2(px, py, seed, period, &hx0, &hx1, &hy0, &hy1, &fx, &fy);
+    realv fx, fy, u, v;
+    tl_axis(px, period, TL_PX, 0u, 1, &hx0, &hx1, &fx, &u);
+    tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 1, &hy0, &hy1, &fy, &v);
     realv gx = fx - (real_t)1, gy = fy - (real_t)1;
-    realv d00 = _tl_grad2(tl_hash_mixv(hx0 ^ hy0), fx, fy);
-    realv d10 = _tl_grad2(tl_hash_mixv(hx1 ^ hy0), gx, fy);
-    realv d01 = _tl_grad2(tl_hash_mixv(hx0 ^ hy1), fx, gy);
-    realv d11 = _tl_grad2(tl_hash_mixv(hx1 ^ hy1), gx, gy);
-    realv u = tl_fade5(fx);
-    return tl_lerp(tl_lerp(d00, d10, u), tl_lerp(d01, d11, u), tl_fade5(fy));
+    realv d00 = _tl_grad2(tl_hash_restv(hx0 ^ hy0), fx, fy);
+    realv d10 = _tl_grad2(tl_hash_restv(hx1 ^ hy0), gx, fy);
+    realv d01 = _tl_grad2(tl_hash_restv(hx0 ^ hy1), fx, gy);
+    realv d11 = _tl_grad2(tl_hash_restv(hx1 ^ hy1), gx, gy);
+    return tl_lerp(tl_lerp(d00, d10, u), tl_lerp(d01, d11, u), v);
 }
 
 TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1, hz0, hz1;
-    realv fx, fy, fz;
-    tl_corner_terms3(px, py, pz, seed, period, &hx0, &hx1, &hy0, &hy1, &hz0, &hz1, &fx, &fy,
-                     &fz);
+    realv fx, fy, fz, u, v, w;
+    tl_axis(px, period, TL_PX, 0u, 1, &hx0, &hx1, &fx, &u);
+    tl_axis(py, period, TL_PY, 0u, 1, &hy0, &hy1, &fy, &v);
+    tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 1, &hz0, &hz1, &fz, &w);
     realv gx = fx - (real_t)1, gy = fy - (real_t)1, gz = fz - (real_t)1;
-    realv u = tl_fade5(fx), v = tl_fade5(fy);
-    realv lo = tl_lerp(tl_lerp(_tl_grad3(tl_hash_mixv(hx0 ^ hy0 ^ hz0), fx, fy, fz),
-                               _tl_grad3(tl_hash_mixv(hx1 ^ hy0 ^ hz0), gx, fy, fz), u),
-                       tl_lerp(_tl_grad3(tl_hash_mixv(hx0 ^ hy1 ^ hz0), fx, gy, fz),
-                               _tl_grad3(tl_hash_mixv(hx1 ^ hy1 ^ hz0), gx, gy, fz), u),
+#define _TL_G3(hx, hy, hz, x, y, z) _tl_grad3(tl_hash_restv((hx) ^ (hy) ^ (hz)), x, y, z)
+    realv lo = tl_lerp(tl_lerp(_TL_G3(hx0, hy0, hz0, fx, fy, fz), _TL_G3(hx1, hy0, hz0, gx, fy, fz), u),
+                       tl_lerp(_TL_G3(hx0, hy1, hz0, fx, gy, fz), _TL_G3(hx1, hy1, hz0, gx, gy, fz), u),
                        v);
-    realv hi = tl_lerp(tl_lerp(_tl_grad3(tl_hash_mixv(hx0 ^ hy0 ^ hz1), fx, fy, gz),
-                               _tl_grad3(tl_hash_mixv(hx1 ^ hy0 ^ hz1), gx, fy, gz), u),
-                       tl_lerp(_tl_grad3(tl_hash_mixv(hx0 ^ hy1 ^ hz1), fx, gy, gz),
-                               _tl_grad3(tl_hash_mixv(hx1 ^ hy1 ^ hz1), gx, gy, gz), u),
+    realv hi = tl_lerp(tl_lerp(_TL_G3(hx0, hy0, hz1, fx, fy, gz), _TL_G3(hx1, hy0, hz1, gx, fy, gz), u),
+                       tl_lerp(_TL_G3(hx0, hy1, hz1, fx, gy, gz), _TL_G3(hx1, hy1, hz1, gx, gy, gz), u),
                        v);
-    return tl_lerp(lo, hi, tl_fade5(fz)) * (real_t)(1.0 / 1.0363539);
+#undef _TL_G3
+    return tl_lerp(lo, hi, w) * (real_t)(1.0 / 1.0363539);
 }

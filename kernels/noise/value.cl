@@ -37,13 +37,14 @@ inline realv _tl_cubic_row(uintv hm, uintv h0, uintv h1, uintv h2, uintv row, re
 TL_INLINE realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1;
-    realv fx, fy;
-    tl_corner_terms2(px, py, seed, period, &hx0, &hx1, &hy0, &hy1, &fx, &fy);
-    realv a = tl_lerp(tl_hash_signed(tl_hash_mixv(hx0 ^ hy0)),
-                      tl_hash_signed(tl_hash_mixv(hx1 ^ hy0)), fx);
-    realv b = tl_lerp(tl_hash_signed(tl_hash_mixv(hx0 ^ hy1)),
-                      tl_hash_signed(tl_hash_mixv(hx1 ^ hy1)), fx);
-    return tl_lerp(a, b, fy);
+    realv fx, fy, wx, wy;
+    tl_axis(px, period, TL_PX, 0u, 0, &hx0, &hx1, &fx, &wx);
+    tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 0, &hy0, &hy1, &fy, &wy);
+    realv a = tl_lerp(tl_hash_signed(tl_hash_restv(hx0 ^ hy0)),
+                      tl_hash_signed(tl_hash_restv(hx1 ^ hy0)), wx);
+    realv b = tl_lerp(tl_hash_signed(tl_hash_restv(hx0 ^ hy1)),
+                      tl_hash_signed(tl_hash_restv(hx1 ^ hy1)), wx);
+    return tl_lerp(a, b, wy);
 }
 
 TL_INLINE realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period)
@@ -65,16 +66,17 @@ TL_INLINE realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period)
 TL_INLINE realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1, hz0, hz1;
-    realv fx, fy, fz;
-    tl_corner_terms3(px, py, pz, seed, period, &hx0, &hx1, &hy0, &hy1, &hz0, &hz1, &fx, &fy,
-                     &fz);
-#define _TL_V3(hx, hy, hz) tl_hash_signed(tl_hash_mixv((hx) ^ (hy) ^ (hz)))
-    realv lo = tl_lerp(tl_lerp(_TL_V3(hx0, hy0, hz0), _TL_V3(hx1, hy0, hz0), fx),
-                       tl_lerp(_TL_V3(hx0, hy1, hz0), _TL_V3(hx1, hy1, hz0), fx), fy);
-    realv hi = tl_lerp(tl_lerp(_TL_V3(hx0, hy0, hz1), _TL_V3(hx1, hy0, hz1), fx),
-                       tl_lerp(_TL_V3(hx0, hy1, hz1), _TL_V3(hx1, hy1, hz1), fx), fy);
+    realv fx, fy, fz, wx, wy, wz;
+    tl_axis(px, period, TL_PX, 0u, 0, &hx0, &hx1, &fx, &wx);
+    tl_axis(py, period, TL_PY, 0u, 0, &hy0, &hy1, &fy, &wy);
+    tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 0, &hz0, &hz1, &fz, &wz);
+#define _TL_V3(hx, hy, hz) tl_hash_signed(tl_hash_restv((hx) ^ (hy) ^ (hz)))
+    realv lo = tl_lerp(tl_lerp(_TL_V3(hx0, hy0, hz0), _TL_V3(hx1, hy0, hz0), wx),
+                       tl_lerp(_TL_V3(hx0, hy1, hz0), _TL_V3(hx1, hy1, hz0), wx), wy);
+    realv hi = tl_lerp(tl_lerp(_TL_V3(hx0, hy0, hz1), _TL_V3(hx1, hy0, hz1), wx),
+                       tl_lerp(_TL_V3(hx0, hy1, hz1), _TL_V3(hx1, hy1, hz1), wx), wy);
 #undef _TL_V3
-    return tl_lerp(lo, hi, fz);
+    return tl_lerp(lo, hi, wz);
 }
 
 TL_INLINE realv tl_value3_cubic(coordv px, coordv py, coordv pz, uint seed, coord_t period)

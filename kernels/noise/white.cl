@@ -8,16 +8,18 @@
 TL_INLINE realv tl_white2(coordv px, coordv py, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1;
-    realv fx, fy;
-    tl_corner_terms2(px, py, seed, period, &hx0, &hx1, &hy0, &hy1, &fx, &fy);
-    return tl_hash_unit(tl_hash_mixv(hx0 ^ hy0));
+    realv fx, fy, wx, wy;
+    tl_axis(px, period, TL_PX, 0u, 0, &hx0, &hx1, &fx, &wx);
+    tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 0, &hy0, &hy1, &fy, &wy);
+    return tl_hash_unit(tl_hash_restv(hx0 ^ hy0));
 }
 
 TL_INLINE realv tl_white3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
     uintv hx0, hx1, hy0, hy1, hz0, hz1;
-    realv fx, fy, fz;
-    tl_corner_terms3(px, py, pz, seed, period, &hx0, &hx1, &hy0, &hy1, &hz0, &hz1, &fx, &fy,
-                     &fz);
-    return tl_hash_unit(tl_hash_mixv(hx0 ^ hy0 ^ hz0));
+    realv fx, fy, fz, wx, wy, wz;
+    tl_axis(px, period, TL_PX, 0u, 0, &hx0, &hx1, &fx, &wx);
+    tl_axis(py, period, TL_PY, 0u, 0, &hy0, &hy1, &fy, &wy);
+    tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 0, &hz0, &hz1, &fz, &wz);
+    return tl_hash_unit(tl_hash_restv(hx0 ^ hy0 ^ hz0));
 }
