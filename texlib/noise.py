@@ -269,7 +269,9 @@ class Fractal(Field):
         em.line("        norm += amp;")
         em.line(f"        amp *= (real_t){gain};")
         em.line(f"        freq *= {lacunarity};")
-        em.line(f"        period *= {lacunarity};")
+        if self.base.tileable:
+            # untiled, period stays the literal 0 and the noise's tiled branches fold away
+            em.line(f"        period *= {lacunarity};")
         em.line("    }")
         em.line(f"    {out} = acc / norm;")
         em.line("}")
