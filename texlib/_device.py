@@ -57,6 +57,10 @@ class DeviceFacts:
         Work-group shapes for the 2D grid and 1D points kernels. PoCL compiles a kernel once
         per work-group shape (about 0.1 s each), so CPU devices get one fixed shape for every
         render size; other devices let the driver choose (None).
+    grid_rows : int
+        Pixel rows per work-item of the grid kernel: 2 on CPU devices, where the two rows share
+        their x-only work and give the out-of-order core two independent evaluations to
+        overlap (2D Perlin +7%, bilinear value noise +20%), 1 elsewhere.
     """
 
     name: str
@@ -69,6 +73,7 @@ class DeviceFacts:
     correctly_rounded_divide_sqrt: bool
     grid_local_size: tuple | None
     points_local_size: tuple | None
+    grid_rows: int
 
 
 def list_devices():
@@ -192,6 +197,7 @@ def device_facts(device):
         correctly_rounded_divide_sqrt=bool(device.single_fp_config & rounded),
         grid_local_size=(4, 4) if cpu else None,
         points_local_size=(16,) if cpu else None,
+        grid_rows=2 if cpu else 1,
     )
 
 

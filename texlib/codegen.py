@@ -202,6 +202,7 @@ def generate(root, facts, precision, out_dtype, *, order=None):
         f"#define TL_COORD_DOUBLE {int(coord_double)}",
         f"#define TL_FAST {int(precision == 'fast')}",
         f"#define TL_CHANNELS {result.channels}",
+        f"#define TL_GRID_ROWS {facts.grid_rows}",
         "#pragma OPENCL FP_CONTRACT OFF",
         '#include "common/types.cl"',
         "#define TL_EXTRA_PARAMS "

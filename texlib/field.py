@@ -206,7 +206,7 @@ class Field:
             launch(
                 queue,
                 kernels.grid,
-                (-(-cols // gen.width), rows),
+                (-(-cols // gen.width), -(-rows // gen.facts.grid_rows)),
                 buf.buffer,
                 np.int32(rows),
                 np.int32(cols),

@@ -7,8 +7,8 @@
 // (float or double, also named by the macro TL_OUT_T). P holds the graph's numbers (scales, gains, constants), U its integers
 // (seeds, octave counts): they are arguments, so a new value never needs a rebuild.
 //
-// field_grid: one work-item per TL_W consecutive pixels of a row (row-major output,
-//   interleaved channels). Pixel centres follow texlib/_grid.py:
+// field_grid: one work-item per TL_W consecutive pixels of TL_GRID_ROWS rows (row-major
+//   output, interleaved channels). Pixel centres follow texlib/_grid.py:
 //   x = x0 + (gx + c + 0.5) dx, y = y0 + (gy + r + 0.5) dy, the integer offsets exact.
 // field_points: one work-item per TL_W points of the coordinate arrays (length padded to a
 //   multiple of TL_W by the host).
@@ -51,16 +51,22 @@ __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
                          const coord_t dx, const coord_t dy, __global const coord_t *P,
                          __global const uint *U TL_EXTRA_PARAMS)
 {
-    const int r = get_global_id(1);
+    const int r0 = get_global_id(1) * TL_GRID_ROWS;
     const int c0 = get_global_id(0) * TL_W;
-    if (r >= rows || c0 >= cols)
+    if (r0 >= rows || c0 >= cols)
         return;
     const longv col = (long)c0 + gx + TL_CONVERT(long, TL_IOTA);
     const coordv x = x0 + (TL_COORD(col) + (coord_t)0.5) * dx;
-    const coordv y = (coordv)(y0 + ((coord_t)(gy + r) + (coord_t)0.5) * dy);
-    realv v[TL_CHANNELS];
-    tl_field(x, y, P, U, v TL_EXTRA_ARGS);
-    _tl_store(out, (long)r * cols + c0, cols - c0 < TL_W ? cols - c0 : TL_W, v);
+    const int valid = cols - c0 < TL_W ? cols - c0 : TL_W;
+    // the rows are written out one after the other so that the compiler can share their
+    // x-only work and interleave them (each row's pixels come out the same either way)
+    realv v[TL_GRID_ROWS][TL_CHANNELS];
+    for (int i = 0; i < TL_GRID_ROWS; ++i) {
+        const coordv y = (coordv)(y0 + ((coord_t)(gy + r0 + i) + (coord_t)0.5) * dy);
+        tl_field(x, y, P, U, v[i] TL_EXTRA_ARGS);
+    }
+    for (int i = 0; i < TL_GRID_ROWS && r0 + i < rows; ++i)
+        _tl_store(out, (long)(r0 + i) * cols + c0, valid, v[i]);
 }
 
 __kernel void field_points(__global tl_out_t *out, const int n, __global const coord_t *xs,
