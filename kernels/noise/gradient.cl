@@ -25,6 +25,18 @@ TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t p
 
 // ---- private --------------------------------------------------------------------------------
 
+// v with its sign flipped where bit `bit` of h is set. Float values flip by XOR-ing that bit,
+// moved to the sign position, into their bits: two instructions where a select takes three.
+inline realv _tl_flip(realv v, uintv h, uint bit)
+{
+#if TL_REAL_DOUBLE
+    return TL_SELECT(v, -v, TL_RMASK(((h >> bit) & 1u) != 0u));
+#else
+    return TL_AS(float, TL_AS(uint, v) ^ ((h << (31u - bit)) & 0x80000000u));
+#endif
+}
+
+// g = h >> 29: axis = g & 4 (bit 31), bit1 = g & 2 (bit 30), sign of a = g & 1 (bit 29).
 inline realv _tl_grad2(uintv h, realv fx, realv fy)
 {
     uintv g = h >> 29;
@@ -32,20 +44,19 @@ inline realv _tl_grad2(uintv h, realv fx, realv fy)
     rmaskv bit1 = TL_RMASK((g & 2u) != 0u);
     realv a = TL_SELECT(fx, (real_t)1.41421356237309504880 * TL_SELECT(fx, fy, bit1), axis);
     realv b = TL_SELECT(fy, (realv)((real_t)0), axis);
-    a = TL_SELECT(a, -a, TL_RMASK((g & 1u) != 0u));
+    a = _tl_flip(a, h, 29u);
     b = TL_SELECT(b, -b, bit1);
     return a + b;
 }
 
+// g = h >> 28: the signs of u and v are g & 1 (bit 28) and g & 2 (bit 29).
 inline realv _tl_grad3(uintv h, realv x, realv y, realv z)
 {
     uintv g = h >> 28;
     realv u = TL_SELECT(y, x, TL_RMASK(g < 8u));
     realv v = TL_SELECT(TL_SELECT(z, x, TL_RMASK((g == 12u) | (g == 14u))), y,
                         TL_RMASK(g < 4u));
-    u = TL_SELECT(u, -u, TL_RMASK((g & 1u) != 0u));
-    v = TL_SELECT(v, -v, TL_RMASK((g & 2u) != 0u));
-    return u + v;
+    return _tl_flip(u, h, 28u) + _tl_flip(v, h, 29u);
 }
 
 // ---- implementation -------------------------------------------------------------------------
