@@ -58,9 +58,12 @@ class DeviceFacts:
         per work-group shape (about 0.1 s each), so CPU devices get one fixed shape for every
         render size; other devices let the driver choose (None).
     grid_rows : int
-        Pixel rows per work-item of the grid kernel: 2 on CPU devices, where the two rows share
-        their x-only work and give the out-of-order core two independent evaluations to
-        overlap (2D Perlin +7%, bilinear value noise +20%), 1 elsewhere.
+        Pixel rows per work-item of the grid kernel: 4 on CPU devices, 1 elsewhere. On a CPU
+        the rows share their x-only work and give the out-of-order core independent
+        evaluations to overlap. Against 2 rows (A/B, 2048^2): 2D Perlin +15%, bicubic value
+        noise +10%, white noise +50%, marble +5%; fractals and Voronoi, whose loops the
+        compiler does not unroll, are unchanged. 8 rows gained a little more on the simple
+        noises but cost Voronoi 5%.
     """
 
     name: str
@@ -197,7 +200,7 @@ def device_facts(device):
         correctly_rounded_divide_sqrt=bool(device.single_fp_config & rounded),
         grid_local_size=(4, 4) if cpu else None,
         points_local_size=(16,) if cpu else None,
-        grid_rows=2 if cpu else 1,
+        grid_rows=4 if cpu else 1,
     )
 
 
