@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -366,3 +367,30 @@ def test_fast_mode_keeps_huge_coordinates_exact():
     got = tl.perlin(scale=10, seed=3).render((32, 32), region=region, precision="fast")
     want = ref.render_perlin((32, 32), scale=10, seed=3, region=region)
     assert_allclose(got, want, rtol=0, atol=1e-5)
+
+
+def test_fused_rows_give_the_bits_of_single_rows(monkeypatch):
+    # On CPU devices a fractal of a 2D lattice noise evaluates grid_rows rows in one octave
+    # loop (codegen._fuses_rows); every row must come out as it does alone
+    from texlib import codegen
+
+    x, _y = tl.coords()
+    fields = [
+        tl.fbm(tl.perlin(scale=5, seed=1), octaves=5),
+        tl.ridged(tl.perlin(scale=3, seed=2), octaves=4) * tl.sin(x * 3),
+        tl.turbulence(tl.value_noise(scale=4, seed=3), octaves=3) + tl.fbm(tl.perlin(seed=4)),
+    ]
+    shape, region = (37, 45), (-1.3, 0.2, 0.9, 1.7)
+    X, Y = _grid((9, 13))
+    fused = [(f.render(shape, region=region), f.sample(X, Y)) for f in fields]
+    for f in fields:  # fused: as many rows per call as the grid kernel's work-items take
+        source = tl.show_source(f)
+        grid_rows = re.search(r"#define TL_GRID_ROWS (\d+)", source).group(1)
+        assert f"#define TL_FIELD_ROWS {grid_rows}\n" in source
+    monkeypatch.setattr(codegen, "_fuses_rows", lambda order: False)
+    codegen._generated.clear()
+    for f, (image, samples) in zip(fields, fused, strict=True):
+        assert "#define TL_FIELD_ROWS 1\n" in tl.show_source(f)
+        assert_array_equal(f.render(shape, region=region), image, err_msg=f.describe())
+        assert_array_equal(f.sample(X, Y), samples, err_msg=f.describe())
+    codegen._generated.clear()

@@ -245,9 +245,10 @@ class Field:
         shape = xs.shape
         queue, gen, order = self._compile(ctx, precision, np.float32)
         n = xs.size
-        padded = max(-(-n // gen.width) * gen.width, gen.width)
+        per_item = gen.width * gen.rows  # points per work-item
+        padded = max(-(-n // per_item) * per_item, per_item)
         if padded >= 2**31:
-            raise ValueError(f"x, y: at most {2**31 - 1 - gen.width} points per call, got {n}")
+            raise ValueError(f"x, y: at most {2**31 - 1 - per_item} points per call, got {n}")
         coords = []
         for values in (xs, ys):
             flat = np.zeros(padded, gen.coord_dtype)
@@ -263,7 +264,7 @@ class Field:
             launch(
                 queue,
                 kernels.points,
-                (padded // gen.width,),
+                (padded // per_item,),
                 buf.buffer,
                 np.int32(padded),
                 xb,
@@ -346,7 +347,7 @@ class Coord(Field):
         return ("coord", self.axis)
 
     def emit(self, em, args, reals, uints):
-        return codegen.Val("coord", ("xy"[self.axis],))
+        return codegen.Val("coord", (f"{'xy'[self.axis]}s[{em.row}]",))
 
     def describe(self):
         return "xy"[self.axis]

@@ -225,6 +225,13 @@ class Fractal(Field):
         self.inputs = base.inputs
         self.includes = (*base.includes, "noise/fractal.cl")
         self.octaves, self.lacunarity, self.gain = octaves, lacunarity, gain
+        # fused rows (codegen._fuses_rows) gained 10-13% on untiled 2D lattice noises (fbm-8
+        # perlin, ridged perlin, fbm of bilinear value noise) and nothing on 3D, tiled or
+        # bicubic bases, while every fused row adds a copy of the noise to the program (a cold
+        # build +0.5 s); Voronoi bases must not fuse
+        cheap_2d = base.function in ("tl_perlin2", "tl_value2_linear", "tl_white2")
+        fuses = cheap_2d and not base.tileable
+        self.row_fusion = getattr(base, "row_fusion", None) or ("fuse" if fuses else None)
         self.n_reals = 3 + len(base.extra)  # scale, lacunarity, gain, the base's extras
 
     def key(self):
@@ -235,37 +242,50 @@ class Fractal(Field):
         return reals, (self.base.seed, self.octaves)
 
     def emit(self, em, args, reals, uints):
+        return self.emit_rows(em, [args], reals, uints)[0]
+
+    def emit_rows(self, em, rows, reals, uints):
+        """Emit the octave loop once for every row of ``tl_field`` (``rows``: each row's
+        inputs); each octave's seed and offset are shared, and each row's noise is added to
+        its own sum in the same order as alone, so a row's value is the same bits either way.
+        """
         scale, lacunarity, gain = reals[:3]
         seed, octaves = uints
-        pos = self.base.lattice_positions(em, args, scale)
-        offsets = ("ox", "oy", "oz")[: len(pos)]
-        moved = [f"{p} * freq + {o}" for p, o in zip(pos, offsets, strict=True)]
-        call = self.base.call(moved, "sk", "period", reals[3:])
-        out = em.fresh()
-        em.line(f"realv {out};")
+        positions = []
+        for r, args in enumerate(rows):
+            em.row = r
+            positions.append(self.base.lattice_positions(em, args, scale))
+        offsets = ("ox", "oy", "oz")
+        outs = [em.fresh() for _ in rows]
+        em.line(f"realv {', '.join(outs)};")
         em.line("{")
         em.line(
             f"    coord_t freq = (coord_t)1, period = "
             f"{scale if self.base.tileable else '(coord_t)0'};"
         )
         em.line("    real_t amp = (real_t)1, norm = (real_t)0;")
-        em.line("    realv acc = (realv)((real_t)0), prev = (realv)((real_t)1);")
+        for r in range(len(rows)):
+            em.line(f"    realv acc{r} = (realv)((real_t)0), prev{r} = (realv)((real_t)1);")
         em.line(f"    for (int k = 0; k < (int){octaves}; ++k) {{")
         em.line(f"        const uint sk = tl_octave_seed({seed}, k);")
         em.line("        coord_t ox, oy, oz;")
         em.line("        tl_octave_offset(sk, k, &ox, &oy, &oz);")
-        em.line(f"        const realv n = {call};")
-        if self.kind == "fbm":
-            em.line("        acc += amp * n;")
-        elif self.kind == "turbulence":
-            em.line("        acc += amp * TL_FABS(n);")
-        else:  # ridged: each octave damped where the previous one is low
-            em.line("        realv s = (real_t)1 - TL_FABS(n);")
-            em.line("        if (k > 0)")
-            em.line("            s *= TL_FMIN(TL_FMAX((real_t)2 * prev, (realv)((real_t)0)),")
-            em.line("                         (realv)((real_t)1));")
-            em.line("        prev = s;")
-            em.line("        acc += amp * s;")
+        for r, pos in enumerate(positions):
+            moved = [f"{p} * freq + {o}" for p, o in zip(pos, offsets, strict=False)]
+            n, acc, prev = f"n{r}", f"acc{r}", f"prev{r}"
+            call = self.base.call(moved, "sk", "period", reals[3:])
+            em.line(f"        const realv {n} = {call};")
+            if self.kind == "fbm":
+                em.line(f"        {acc} += amp * {n};")
+            elif self.kind == "turbulence":
+                em.line(f"        {acc} += amp * TL_FABS({n});")
+            else:  # ridged: each octave damped where the previous one is low
+                em.line(f"        realv s{r} = (real_t)1 - TL_FABS({n});")
+                em.line("        if (k > 0)")
+                em.line(f"            s{r} *= TL_FMIN(TL_FMAX((real_t)2 * {prev}, (realv)0),")
+                em.line("                          (realv)((real_t)1));")
+                em.line(f"        {prev} = s{r};")
+                em.line(f"        {acc} += amp * s{r};")
         em.line("        norm += amp;")
         em.line(f"        amp *= (real_t){gain};")
         em.line(f"        freq *= {lacunarity};")
@@ -273,9 +293,10 @@ class Fractal(Field):
             # untiled, period stays the literal 0 and the noise's tiled branches fold away
             em.line(f"        period *= {lacunarity};")
         em.line("    }")
-        em.line(f"    {out} = acc / norm;")
+        for r, out in enumerate(outs):
+            em.line(f"    {out} = acc{r} / norm;")
         em.line("}")
-        return codegen.Val("real", (out,))
+        return [codegen.Val("real", (out,)) for out in outs]
 
     def describe(self):
         return (

@@ -48,6 +48,8 @@ _EDGE_MAX_EXPONENT = 32.0
 class Voronoi(Generator):
     """A Voronoi generator node (2D)."""
 
+    row_fusion = "avoid"  # its searches gain nothing from fused rows (codegen._fuses_rows)
+
     def __init__(self, at, scale, seed, tileable, jitter, metric, exponent, output, smoothness):
         super().__init__(
             "voronoi",

@@ -1,17 +1,18 @@
 // field/entry.cl -- the two entry points of every generated field program.
 //
 // texlib/codegen.py writes, before including this file, the function
-//   void tl_field(coordv x, coordv y, __global const coord_t *P, __global const uint *U,
-//                 realv *out TL_EXTRA_PARAMS)   // out[TL_CHANNELS]
-// that evaluates the fused graph at TL_W sample points, and defines TL_CHANNELS and tl_out_t
+//   void tl_field(const coordv *xs, const coordv *ys, __global const coord_t *P,
+//                 __global const uint *U, realv *out TL_EXTRA_PARAMS)
+// that evaluates the fused graph at TL_FIELD_ROWS vectors of TL_W sample points (xs[i],
+// ys[i]) into out[i * TL_CHANNELS + k], and defines TL_CHANNELS, TL_FIELD_ROWS and tl_out_t
 // (float or double, also named by the macro TL_OUT_T). P holds the graph's numbers (scales, gains, constants), U its integers
 // (seeds, octave counts): they are arguments, so a new value never needs a rebuild.
 //
 // field_grid: one work-item per TL_W consecutive pixels of TL_GRID_ROWS rows (row-major
 //   output, interleaved channels). Pixel centres follow texlib/_grid.py:
 //   x = x0 + (gx + c + 0.5) dx, y = y0 + (gy + r + 0.5) dy, the integer offsets exact.
-// field_points: one work-item per TL_W points of the coordinate arrays (length padded to a
-//   multiple of TL_W by the host).
+// field_points: one work-item per TL_W * TL_FIELD_ROWS points of the coordinate arrays
+//   (length padded to a multiple of that by the host).
 
 // Unaligned vector access through vector types whose alignment is lowered to the element's:
 // PoCL compiles vloadn/vstoren as element-by-element calls, whereas these become one
@@ -58,25 +59,36 @@ __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
     const longv col = (long)c0 + gx + TL_CONVERT(long, TL_IOTA);
     const coordv x = x0 + (TL_COORD(col) + (coord_t)0.5) * dx;
     const int valid = cols - c0 < TL_W ? cols - c0 : TL_W;
-    // the rows are written out one after the other so that the compiler can share their
-    // x-only work and interleave them (each row's pixels come out the same either way)
-    realv v[TL_GRID_ROWS][TL_CHANNELS];
-    for (int i = 0; i < TL_GRID_ROWS; ++i) {
-        const coordv y = (coordv)(y0 + ((coord_t)(gy + r0 + i) + (coord_t)0.5) * dy);
-        tl_field(x, y, P, U, v[i] TL_EXTRA_ARGS);
+    // All rows are evaluated before any is stored, so that the compiler can share their
+    // x-only work and interleave them, TL_FIELD_ROWS at a time (each row's pixels come out
+    // the same either way).
+    realv v[TL_GRID_ROWS * TL_CHANNELS];
+    for (int g = 0; g < TL_GRID_ROWS; g += TL_FIELD_ROWS) {
+        coordv xs[TL_FIELD_ROWS], ys[TL_FIELD_ROWS];
+        for (int i = 0; i < TL_FIELD_ROWS; ++i) {
+            xs[i] = x;
+            ys[i] = (coordv)(y0 + ((coord_t)(gy + r0 + g + i) + (coord_t)0.5) * dy);
+        }
+        tl_field(xs, ys, P, U, v + g * TL_CHANNELS TL_EXTRA_ARGS);
     }
     for (int i = 0; i < TL_GRID_ROWS && r0 + i < rows; ++i)
-        _tl_store(out, (long)(r0 + i) * cols + c0, valid, v[i]);
+        _tl_store(out, (long)(r0 + i) * cols + c0, valid, v + i * TL_CHANNELS);
 }
 
 __kernel void field_points(__global tl_out_t *out, const int n, __global const coord_t *xs,
                            __global const coord_t *ys, __global const coord_t *P,
                            __global const uint *U TL_EXTRA_PARAMS)
 {
-    const int i0 = get_global_id(0) * TL_W;
+    const int i0 = get_global_id(0) * TL_W * TL_FIELD_ROWS;
     if (i0 >= n)
         return;
-    realv v[TL_CHANNELS];
-    tl_field(TL_VLOAD(xs + i0), TL_VLOAD(ys + i0), P, U, v TL_EXTRA_ARGS);
-    _tl_store(out, i0, TL_W, v);
+    coordv px[TL_FIELD_ROWS], py[TL_FIELD_ROWS];
+    for (int i = 0; i < TL_FIELD_ROWS; ++i) {
+        px[i] = TL_VLOAD(xs + i0 + i * TL_W);
+        py[i] = TL_VLOAD(ys + i0 + i * TL_W);
+    }
+    realv v[TL_FIELD_ROWS * TL_CHANNELS];
+    tl_field(px, py, P, U, v TL_EXTRA_ARGS);
+    for (int i = 0; i < TL_FIELD_ROWS; ++i)
+        _tl_store(out, i0 + i * TL_W, TL_W, v + i * TL_CHANNELS);
 }
