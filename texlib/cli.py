@@ -53,7 +53,7 @@ def cmd_info(_args):
     )
     print(
         f"vector width    {facts.vector_width} pixels per work-item (float), "
-        f"{facts.vector_width_double} (double)"
+        f"{facts.vector_width_double} (double), {facts.grid_rows} rows per grid work-item"
     )
     print(f"zero-copy       {'yes' if facts.host_unified_memory else 'no'}")
     if facts.platform == "Portable Computing Language":
