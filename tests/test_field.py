@@ -379,6 +379,7 @@ def test_fused_rows_give_the_bits_of_single_rows(monkeypatch):
         tl.fbm(tl.perlin(scale=5, seed=1), octaves=5),
         tl.ridged(tl.perlin(scale=3, seed=2), octaves=4) * tl.sin(x * 3),
         tl.turbulence(tl.value_noise(scale=4, seed=3), octaves=3) + tl.fbm(tl.perlin(seed=4)),
+        tl.stack(tl.fbm(tl.perlin(scale=4, seed=5), octaves=3), x * 2, tl.perlin(seed=6)),
     ]
     shape, region = (37, 45), (-1.3, 0.2, 0.9, 1.7)
     X, Y = _grid((9, 13))
