@@ -61,9 +61,10 @@ class DeviceFacts:
         Pixel rows per work-item of the grid kernel: 4 on CPU devices, 1 elsewhere. On a CPU
         the rows share their x-only work and give the out-of-order core independent
         evaluations to overlap. Against 2 rows (A/B, 2048^2): 2D Perlin +15%, bicubic value
-        noise +10%, white noise +50%, marble +5%; fractals and Voronoi, whose loops the
-        compiler does not unroll, are unchanged. 8 rows gained a little more on the simple
-        noises but cost Voronoi 5%.
+        noise +10%, white noise +50%, marble +5%; Voronoi, whose loops the compiler does not
+        unroll, is unchanged, and fractals of untiled 2D lattice noises evaluate the rows in
+        one octave loop instead (``codegen._fuses_rows``). 8 rows gained a little more on the
+        simple noises but cost Voronoi 5%.
     """
 
     name: str

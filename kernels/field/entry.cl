@@ -5,8 +5,9 @@
 //                 __global const uint *U, realv *out TL_EXTRA_PARAMS)
 // that evaluates the fused graph at TL_FIELD_ROWS vectors of TL_W sample points (xs[i],
 // ys[i]) into out[i * TL_CHANNELS + k], and defines TL_CHANNELS, TL_FIELD_ROWS and tl_out_t
-// (float or double, also named by the macro TL_OUT_T). P holds the graph's numbers (scales, gains, constants), U its integers
-// (seeds, octave counts): they are arguments, so a new value never needs a rebuild.
+// (float or double, also named by the macro TL_OUT_T). P holds the graph's numbers (scales,
+// gains, constants), U its integers (seeds, octave counts): they are arguments, so a new value
+// never needs a rebuild.
 //
 // field_grid: one work-item per TL_W consecutive pixels of TL_GRID_ROWS rows (row-major
 //   output, interleaved channels). Pixel centres follow texlib/_grid.py:

@@ -84,11 +84,15 @@ TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t p
     tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 1, &hz0, &hz1, &fz, &w);
     realv gx = fx - (real_t)1, gy = fy - (real_t)1, gz = fz - (real_t)1;
 #define _TL_G3(hx, hy, hz, x, y, z) _tl_grad3(tl_hash_restv((hx) ^ (hy) ^ (hz)), x, y, z)
-    realv lo = tl_lerp(tl_lerp(_TL_G3(hx0, hy0, hz0, fx, fy, fz), _TL_G3(hx1, hy0, hz0, gx, fy, fz), u),
-                       tl_lerp(_TL_G3(hx0, hy1, hz0, fx, gy, fz), _TL_G3(hx1, hy1, hz0, gx, gy, fz), u),
+    realv lo = tl_lerp(tl_lerp(_TL_G3(hx0, hy0, hz0, fx, fy, fz),
+                               _TL_G3(hx1, hy0, hz0, gx, fy, fz), u),
+                       tl_lerp(_TL_G3(hx0, hy1, hz0, fx, gy, fz),
+                               _TL_G3(hx1, hy1, hz0, gx, gy, fz), u),
                        v);
-    realv hi = tl_lerp(tl_lerp(_TL_G3(hx0, hy0, hz1, fx, fy, gz), _TL_G3(hx1, hy0, hz1, gx, fy, gz), u),
-                       tl_lerp(_TL_G3(hx0, hy1, hz1, fx, gy, gz), _TL_G3(hx1, hy1, hz1, gx, gy, gz), u),
+    realv hi = tl_lerp(tl_lerp(_TL_G3(hx0, hy0, hz1, fx, fy, gz),
+                               _TL_G3(hx1, hy0, hz1, gx, fy, gz), u),
+                       tl_lerp(_TL_G3(hx0, hy1, hz1, fx, gy, gz),
+                               _TL_G3(hx1, hy1, hz1, gx, gy, gz), u),
                        v);
 #undef _TL_G3
     return tl_lerp(lo, hi, w) * (real_t)(1.0 / 1.0363539);
