@@ -451,6 +451,55 @@ def test_uniform_axes_give_the_per_lane_bits(region, precision):
         assert_array_equal(rendered, by_rows, err_msg=field.describe())
 
 
+# ---- one-cell vectors: corners hashed once give the per-lane bits ------------------------------
+
+
+def _one_cell_fields():
+    # low frequencies, so that most vectors of neighbouring pixels lie in one lattice cell
+    x, y = tl.coords()
+    return [
+        tl.perlin(scale=1.5, seed=3),
+        tl.perlin(scale=2, seed=4, at=(x, y, 0.37)),
+        tl.perlin(scale=2, seed=4, at=(y, 0.61, x)),
+        tl.value_noise(scale=2, seed=5),
+        tl.value_noise(scale=2, seed=5, at=(x, y, -0.37)),
+        tl.white_noise(scale=3, seed=6),
+        tl.white_noise(scale=3, seed=6, at=(x, 0.2, y)),
+        tl.fbm(tl.perlin(scale=1.5, seed=7), octaves=5),
+        tl.turbulence(tl.value_noise(scale=1.5, seed=7), octaves=4),
+        tl.ridged(tl.perlin(scale=1.5, seed=7, at=(x, y, 0.3)), octaves=4),
+        tl.fbm(tl.perlin(scale=2, seed=8, tileable=True), octaves=3),
+    ]
+
+
+def _check_one_cell_bits(field, region, precision="float32", render=True):
+    # Points in row order take the one-cell path wherever a vector's lanes share a cell (y
+    # split per lane); in a random order each vector's lanes lie in different cells (the
+    # per-lane path). A render takes the one-cell path with y split once. With float
+    # coordinates (render=False) a render's pixel centres are not the float64 points.
+    X, Y = _grid_points(region, False)
+    order = np.random.default_rng(1).permutation(X.size)
+    by_rows = field.sample(X.ravel(), Y.ravel(), precision=precision)
+    shuffled = field.sample(X.ravel()[order], Y.ravel()[order], precision=precision)
+    assert_array_equal(shuffled, by_rows[order], err_msg=field.describe())
+    if render:
+        rendered = field.render((64, 64), region=region, precision=precision)
+        assert_array_equal(by_rows, rendered.ravel(), err_msg=field.describe())
+
+
+@pytest.mark.parametrize(
+    "region", [(0.0, 0.0, 1.0, 1.0), (-3.7, -2.2, -3.1, -1.5), (1e8, 1e8, 1e8 + 0.5, 1e8 + 2)]
+)
+@pytest.mark.parametrize("precision", ["float32", "fast", "float64"])
+def test_one_cell_vectors_give_the_per_lane_bits(region, precision):
+    # the case is real: most runs of 16 pixels lie in one cell of the first octave
+    X, _ = _grid_points(region, False)
+    cells = np.floor(1.5 * X[0]).reshape(-1, 16)
+    assert (cells == cells[:, :1]).all(axis=1).mean() >= 0.5
+    for field in _one_cell_fields():
+        _check_one_cell_bits(field, region, precision)
+
+
 @pytest.mark.parametrize(
     "device", [{"fp64": False}, {"vector_width": 8}, {"vector_width": 4, "fp64": False}]
 )
@@ -477,3 +526,6 @@ def test_uniform_axes_on_other_devices(monkeypatch, device):
             assert_array_equal(by_rows, by_columns, err_msg=field.describe())
             runs = field.sample(X[:, :5].ravel(), Y[:, :5].ravel()).reshape(64, 5)
             assert_array_equal(runs, by_rows[:, :5], err_msg=field.describe())
+    for field in _one_cell_fields():
+        for region in [(0.1234, -0.77, 1.3, 0.61), (-3e4, 2e4, -3e4 + 1, 2e4 + 3)]:
+            _check_one_cell_bits(field, region, render=device.get("fp64", True))

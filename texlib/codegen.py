@@ -232,6 +232,8 @@ def generate(root, facts, precision, out_dtype, *, order=None):
         f"#define TL_CHANNELS {channels}",
         f"#define TL_GRID_ROWS {facts.grid_rows}",
         f"#define TL_FIELD_ROWS {rows}",
+        # F(0) F(1) ... F(rows - 1): lets field/entry.cl write the rows out, not loop
+        "#define TL_FOR_FIELD_ROWS(F) " + " ".join(f"F({i})" for i in range(rows)),
         "#pragma OPENCL FP_CONTRACT OFF",
         '#include "common/types.cl"',
         "#define TL_EXTRA_PARAMS "

@@ -48,14 +48,25 @@ _TL_DEFINE_MIX(v, uintv)
 
 // ---- lattice values derived from a hash ----------------------------------------------------
 
-// Uniform in [0, 1): the top 24 bits, exact in float and double.
+// Uniform in [0, 1): the top 24 bits, exact in float and double. The ...1 forms take one
+// hash (a corner every lane shares) and give the same values.
 inline realv tl_hash_unit(uintv h)
 {
     return TL_REAL(h >> 8) * (real_t)0x1p-24;
+}
+
+inline real_t tl_hash_unit1(uint h)
+{
+    return (real_t)(h >> 8) * (real_t)0x1p-24;
 }
 
 // Uniform in [-1, 1): the top 24 bits, exact in float and double.
 inline realv tl_hash_signed(uintv h)
 {
     return TL_REAL(h >> 8) * (real_t)0x1p-23 - (real_t)1;
+}
+
+inline real_t tl_hash_signed1(uint h)
+{
+    return (real_t)(h >> 8) * (real_t)0x1p-23 - (real_t)1;
 }

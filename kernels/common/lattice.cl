@@ -22,10 +22,12 @@
 // are first reduced to (-P, P) by an exact p - P trunc(p / P) (|p| < 2^53), then the cells
 // are wrapped in integer arithmetic.
 //
-// Uniform axes (tl_axis): on a render's grid, y is the same in all TL_W lanes of a work-item,
-// and so is a numeric z. Such an axis is split, hashed and faded once, in scalar code, by
-// twins of the vector functions that perform the same operations (so the same bits); that
-// takes 20-40 vector instructions off every 2D (3D) noise evaluation.
+// Axes (tl_axis): on a render's grid, y is the same in all TL_W lanes of a work-item, and so
+// is a numeric z. Where the compiler can prove that, the axis is split, hashed and faded once,
+// in scalar code, by twins of the vector functions that perform the same operations (so the
+// same bits): 20-40 vector instructions off every 2D (3D) noise evaluation. Other axes are
+// split per lane and flagged when all lanes share one cell, as neighbouring pixels do when a
+// noise's cells span many pixels: a noise then hashes its corners once, not per lane.
 
 #include "common/hash.cl"
 #include "common/interp.cl"
@@ -182,38 +184,49 @@ inline void tl_lattice4h(coordv p, coord_t period, uint prime, uintv *hm, uintv 
 #define _TL_LANE0(v) ((v).s0)
 #endif
 
-// 1 when every lane of p has lane 0's bits (TL_W == 1: always).
-#if TL_COORD_DOUBLE
-#define _TL_BITS_T ulong
-#else
-#define _TL_BITS_T uint
-#endif
-#define _TL_BITS(n) TL_CAT(_TL_BITS_T, n)
-inline int _tl_uniform(coordv p)
-{
-#if TL_W == 1
-    return 1;
-#else
-    const TL_V(_TL_BITS_T) d = TL_AS(_TL_BITS_T, p) ^ TL_CAT(as_, _TL_BITS_T)(_TL_LANE0(p));
-    // an OR tree over halves: any() would be an out-of-line library call
+// 1 when every lane of the bits d is 0 (an OR tree over halves: any() would be an out-of-line
+// library call).
+#if TL_W > 1
+#define _TL_DEFINE_NONE(name, type)                                                           \
+    inline int name(TL_V(type) d)                                                             \
+    {                                                                                         \
+        _TL_NONE_TREE(type)                                                                   \
+        return (d2.s0 | d2.s1) == 0;                                                          \
+    }
 #if TL_W == 16
-    const _TL_BITS(8) d8 = d.lo | d.hi;
+#define _TL_NONE_TREE(t)                                                                      \
+    const t##8 d8 = d.lo | d.hi;                                                              \
+    const t##4 d4 = d8.lo | d8.hi;                                                            \
+    const t##2 d2 = d4.lo | d4.hi;
 #elif TL_W == 8
-    const _TL_BITS(8) d8 = d;
-#endif
-#if TL_W >= 8
-    const _TL_BITS(4) d4 = d8.lo | d8.hi;
+#define _TL_NONE_TREE(t)                                                                      \
+    const t##4 d4 = d.lo | d.hi;                                                              \
+    const t##2 d2 = d4.lo | d4.hi;
 #elif TL_W == 4
-    const _TL_BITS(4) d4 = d;
-#endif
-#if TL_W >= 4
-    const _TL_BITS(2) d2 = d4.lo | d4.hi;
+#define _TL_NONE_TREE(t) const t##2 d2 = d.lo | d.hi;
 #else
-    const _TL_BITS(2) d2 = d;
+#define _TL_NONE_TREE(t) const t##2 d2 = d;
 #endif
-    return (d2.s0 | d2.s1) == 0;
+_TL_DEFINE_NONE(_tl_none32, uint)
+_TL_DEFINE_NONE(_tl_none64, ulong)
 #endif
-}
+
+// 1 when the compiler proves that every lane of p has lane 0's bits (a splat: the grid's y):
+// the test folds to a constant there, and elsewhere the code for uniform lanes is left out
+// (lanes that happen to be equal take the one-cell path, with the same bits). Without
+// __builtin_constant_p, never.
+#if TL_W == 1
+#define _tl_known_uniform(p) 1
+#elif defined(__has_builtin) && __has_builtin(__builtin_constant_p)
+#if TL_COORD_DOUBLE
+#define _TL_UNIFORM(p) _tl_none64(TL_AS(ulong, p) ^ as_ulong(_TL_LANE0(p)))
+#else
+#define _TL_UNIFORM(p) _tl_none32(TL_AS(uint, p) ^ as_uint(_TL_LANE0(p)))
+#endif
+#define _tl_known_uniform(p) (__builtin_constant_p(_TL_UNIFORM(p)) && _TL_UNIFORM(p))
+#else
+#define _tl_known_uniform(p) 0
+#endif
 
 // The scalar twin of _tl_split_clamped, for uniform axes. Any exact floor gives its bits: the
 // vector splits all return fl(p - floor(p)) and the low 32 bits of floor(p), with the same
@@ -235,27 +248,51 @@ inline void _tl_split_clamped1(coord_t p, uint *cell, real_t *f)
 #endif
 }
 
-// One axis of a lattice position for the noises: the hash terms of the cells either side of p
-// (cell * prime ^ salt, through mix's first step: common/hash.cl), the fraction f and its
-// weight w: Perlin's quintic fade when fade is 1, else f (a compile-time constant). An
-// untiled p whose lanes are all equal takes the scalar twins (same bits, one lane's work).
-TL_INLINE void tl_axis(coordv p, coord_t period, uint prime, uint salt, int fade, uintv *h0,
-                       uintv *h1, realv *f, realv *w)
+// One axis of a lattice position for the noises (tl_axis).
+//   h0, h1    the hash terms of the cells either side of p: cell * prime ^ salt through mix's
+//             first step (common/hash.cl), per lane
+//   f, w      the fraction in [0, 1] and its weight: Perlin's quintic fade when fade is 1,
+//             else f (a compile-time constant)
+//   one_cell  1 when every lane lies in one cell; then s0 and s1 are h0 and h1 as scalars, and
+//             a noise can hash its corners once instead of per lane
+typedef struct {
+    uintv h0, h1;
+    realv f, w;
+    uint s0, s1;
+    int one_cell;
+} tl_axis_t;
+
+// An untiled p known to be uniform takes the scalar twins; otherwise every lane is split. The
+// one-cell test needs no second comparison: h1 is a function of h0 (the next cell, wrapped
+// when tiled).
+TL_INLINE tl_axis_t tl_axis(coordv p, coord_t period, uint prime, uint salt, int fade)
 {
-    if (period <= (coord_t)0 && _tl_uniform(p)) {
+    tl_axis_t a;
+    if (period <= (coord_t)0 && _tl_known_uniform(p)) {
         uint cell;
         real_t f1;
         _tl_split_clamped1(_TL_LANE0(p), &cell, &f1);
-        const uint a = cell * prime;
-        *h0 = (uintv)(tl_hash_fold1(a ^ salt));
-        *h1 = (uintv)(tl_hash_fold1((a + prime) ^ salt));
-        *f = (realv)(f1);
-        *w = (realv)(fade ? tl_fade5_1(f1) : f1);
-        return;
+        const uint h = cell * prime;
+        a.s0 = tl_hash_fold1(h ^ salt);
+        a.s1 = tl_hash_fold1((h + prime) ^ salt);
+        a.h0 = (uintv)(a.s0);
+        a.h1 = (uintv)(a.s1);
+        a.f = (realv)(f1);
+        a.w = (realv)(fade ? tl_fade5_1(f1) : f1);
+        a.one_cell = 1;
+        return a;
     }
-    uintv a, b;
-    tl_lattice2h(p, period, prime, &a, &b, f);
-    *h0 = tl_hash_foldv(a ^ salt);
-    *h1 = tl_hash_foldv(b ^ salt);
-    *w = fade ? tl_fade5(*f) : *f;
+    uintv h0, h1;
+    tl_lattice2h(p, period, prime, &h0, &h1, &a.f);
+    a.h0 = tl_hash_foldv(h0 ^ salt);
+    a.h1 = tl_hash_foldv(h1 ^ salt);
+    a.w = fade ? tl_fade5(a.f) : a.f;
+    a.s0 = _TL_LANE0(a.h0);
+    a.s1 = _TL_LANE0(a.h1);
+#if TL_W == 1
+    a.one_cell = 1;
+#else
+    a.one_cell = _tl_none32(a.h0 ^ a.s0);
+#endif
+    return a;
 }

@@ -64,14 +64,18 @@ __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
     // x-only work and interleave them, TL_FIELD_ROWS at a time (each row's pixels come out
     // the same either way).
     realv v[TL_GRID_ROWS * TL_CHANNELS];
+    // The rows' coordinates are initialisers, not a loop: the compiler then sees each ys[i]
+    // as one value in every lane from the start, so the noises' uniform-axis paths
+    // (common/lattice.cl) are chosen at compile time, also inside a fused octave loop.
+#define _TL_X(i) x,
+#define _TL_Y(i) (coordv)(y0 + ((coord_t)(gy + r0 + g + (i)) + (coord_t)0.5) * dy),
     for (int g = 0; g < TL_GRID_ROWS; g += TL_FIELD_ROWS) {
-        coordv xs[TL_FIELD_ROWS], ys[TL_FIELD_ROWS];
-        for (int i = 0; i < TL_FIELD_ROWS; ++i) {
-            xs[i] = x;
-            ys[i] = (coordv)(y0 + ((coord_t)(gy + r0 + g + i) + (coord_t)0.5) * dy);
-        }
+        const coordv xs[TL_FIELD_ROWS] = {TL_FOR_FIELD_ROWS(_TL_X)};
+        const coordv ys[TL_FIELD_ROWS] = {TL_FOR_FIELD_ROWS(_TL_Y)};
         tl_field(xs, ys, P, U, v + g * TL_CHANNELS TL_EXTRA_ARGS);
     }
+#undef _TL_X
+#undef _TL_Y
     for (int i = 0; i < TL_GRID_ROWS && r0 + i < rows; ++i)
         _tl_store(out, (long)(r0 + i) * cols + c0, valid, v + i * TL_CHANNELS);
 }

@@ -59,41 +59,92 @@ inline realv _tl_grad3(uintv h, realv x, realv y, realv z)
     return _tl_flip(u, h, 28u) + _tl_flip(v, h, 29u);
 }
 
+// The same gradients for a hash h that every lane shares (lanes in one cell), as coefficients
+// of the fraction's components: _tl_grad2 is cx fx + cy fy with (cx, cy) = _TL_G2[g], and
+// _tl_grad3 is cx x + cy y + cz z with (cx, cy, cz) = _TL_G3[g]. Products by +-1 and 0 are
+// exact and sqrt2 fx is what _tl_grad2 flips, so the bits are the per-lane functions' (up to
+// the sign of a zero) for two or three vector multiplies per corner.
+__constant real_t _TL_G2[8][2] = {
+    {1, 1}, {-1, 1}, {1, -1}, {-1, -1},  // g & 4 == 0: (+-1, +-1)
+    {(real_t)1.41421356237309504880, 0},  // g & 4: sqrt2 (+-1, 0), sqrt2 (0, +-1)
+    {-(real_t)1.41421356237309504880, 0},
+    {0, (real_t)1.41421356237309504880},
+    {0, -(real_t)1.41421356237309504880},
+};
+
+// g = h >> 28: u = x (g < 8) or y; v = y (g < 4), x (g = 12, 14) or z; signs from bits 0, 1.
+__constant real_t _TL_G3[16][3] = {
+    {1, 1, 0},  {-1, 1, 0}, {1, -1, 0},  {-1, -1, 0}, {1, 0, 1},  {-1, 0, 1},
+    {1, 0, -1}, {-1, 0, -1}, {0, 1, 1},  {0, -1, 1},  {0, 1, -1}, {0, -1, -1},
+    {1, 1, 0},  {0, -1, 1}, {-1, 1, 0},  {0, -1, -1},
+};
+
+inline realv _tl_grad2_1(uint h, realv fx, realv fy)
+{
+    __constant const real_t *c = _TL_G2[h >> 29];
+    return c[0] * fx + c[1] * fy;
+}
+
+inline realv _tl_grad3_1(uint h, realv x, realv y, realv z)
+{
+    __constant const real_t *c = _TL_G3[h >> 28];
+    return c[0] * x + c[1] * y + c[2] * z;
+}
+
 // ---- implementation -------------------------------------------------------------------------
 
 TL_INLINE realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period)
 {
-    uintv hx0, hx1, hy0, hy1;
-    realv fx, fy, u, v;
-    tl_axis(px, period, TL_PX, 0u, 1, &hx0, &hx1, &fx, &u);
-    tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 1, &hy0, &hy1, &fy, &v);
-    realv gx = fx - (real_t)1, gy = fy - (real_t)1;
-    realv d00 = _tl_grad2(tl_hash_restv(hx0 ^ hy0), fx, fy);
-    realv d10 = _tl_grad2(tl_hash_restv(hx1 ^ hy0), gx, fy);
-    realv d01 = _tl_grad2(tl_hash_restv(hx0 ^ hy1), fx, gy);
-    realv d11 = _tl_grad2(tl_hash_restv(hx1 ^ hy1), gx, gy);
-    return tl_lerp(tl_lerp(d00, d10, u), tl_lerp(d01, d11, u), v);
+    const tl_axis_t x = tl_axis(px, period, TL_PX, 0u, 1);
+    const tl_axis_t y = tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 1);
+    const realv gx = x.f - (real_t)1, gy = y.f - (real_t)1;
+    realv d00, d10, d01, d11;
+    if (x.one_cell & y.one_cell) {
+        d00 = _tl_grad2_1(tl_hash_rest1(x.s0 ^ y.s0), x.f, y.f);
+        d10 = _tl_grad2_1(tl_hash_rest1(x.s1 ^ y.s0), gx, y.f);
+        d01 = _tl_grad2_1(tl_hash_rest1(x.s0 ^ y.s1), x.f, gy);
+        d11 = _tl_grad2_1(tl_hash_rest1(x.s1 ^ y.s1), gx, gy);
+    } else {
+        d00 = _tl_grad2(tl_hash_restv(x.h0 ^ y.h0), x.f, y.f);
+        d10 = _tl_grad2(tl_hash_restv(x.h1 ^ y.h0), gx, y.f);
+        d01 = _tl_grad2(tl_hash_restv(x.h0 ^ y.h1), x.f, gy);
+        d11 = _tl_grad2(tl_hash_restv(x.h1 ^ y.h1), gx, gy);
+    }
+    return tl_lerp(tl_lerp(d00, d10, x.w), tl_lerp(d01, d11, x.w), y.w);
 }
 
 TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
-    uintv hx0, hx1, hy0, hy1, hz0, hz1;
-    realv fx, fy, fz, u, v, w;
-    tl_axis(px, period, TL_PX, 0u, 1, &hx0, &hx1, &fx, &u);
-    tl_axis(py, period, TL_PY, 0u, 1, &hy0, &hy1, &fy, &v);
-    tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 1, &hz0, &hz1, &fz, &w);
-    realv gx = fx - (real_t)1, gy = fy - (real_t)1, gz = fz - (real_t)1;
-#define _TL_G3(hx, hy, hz, x, y, z) _tl_grad3(tl_hash_restv((hx) ^ (hy) ^ (hz)), x, y, z)
-    realv lo = tl_lerp(tl_lerp(_TL_G3(hx0, hy0, hz0, fx, fy, fz),
-                               _TL_G3(hx1, hy0, hz0, gx, fy, fz), u),
-                       tl_lerp(_TL_G3(hx0, hy1, hz0, fx, gy, fz),
-                               _TL_G3(hx1, hy1, hz0, gx, gy, fz), u),
-                       v);
-    realv hi = tl_lerp(tl_lerp(_TL_G3(hx0, hy0, hz1, fx, fy, gz),
-                               _TL_G3(hx1, hy0, hz1, gx, fy, gz), u),
-                       tl_lerp(_TL_G3(hx0, hy1, hz1, fx, gy, gz),
-                               _TL_G3(hx1, hy1, hz1, gx, gy, gz), u),
-                       v);
+    const tl_axis_t x = tl_axis(px, period, TL_PX, 0u, 1);
+    const tl_axis_t y = tl_axis(py, period, TL_PY, 0u, 1);
+    const tl_axis_t z = tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 1);
+    const realv gx = x.f - (real_t)1, gy = y.f - (real_t)1, gz = z.f - (real_t)1;
+    realv d[8];  // corner (i, j, k) at d[i + 2j + 4k]
+    if (x.one_cell & y.one_cell & z.one_cell) {
+#define _TL_G3(i, j, k, fx, fy, fz)                                                           \
+    _tl_grad3_1(tl_hash_rest1(x.s##i ^ y.s##j ^ z.s##k), fx, fy, fz)
+        d[0] = _TL_G3(0, 0, 0, x.f, y.f, z.f);
+        d[1] = _TL_G3(1, 0, 0, gx, y.f, z.f);
+        d[2] = _TL_G3(0, 1, 0, x.f, gy, z.f);
+        d[3] = _TL_G3(1, 1, 0, gx, gy, z.f);
+        d[4] = _TL_G3(0, 0, 1, x.f, y.f, gz);
+        d[5] = _TL_G3(1, 0, 1, gx, y.f, gz);
+        d[6] = _TL_G3(0, 1, 1, x.f, gy, gz);
+        d[7] = _TL_G3(1, 1, 1, gx, gy, gz);
 #undef _TL_G3
-    return tl_lerp(lo, hi, w) * (real_t)(1.0 / 1.0363539);
+    } else {
+#define _TL_G3(i, j, k, fx, fy, fz) _tl_grad3(tl_hash_restv(x.h##i ^ y.h##j ^ z.h##k), fx, fy, fz)
+        d[0] = _TL_G3(0, 0, 0, x.f, y.f, z.f);
+        d[1] = _TL_G3(1, 0, 0, gx, y.f, z.f);
+        d[2] = _TL_G3(0, 1, 0, x.f, gy, z.f);
+        d[3] = _TL_G3(1, 1, 0, gx, gy, z.f);
+        d[4] = _TL_G3(0, 0, 1, x.f, y.f, gz);
+        d[5] = _TL_G3(1, 0, 1, gx, y.f, gz);
+        d[6] = _TL_G3(0, 1, 1, x.f, gy, gz);
+        d[7] = _TL_G3(1, 1, 1, gx, gy, gz);
+#undef _TL_G3
+    }
+    const realv lo = tl_lerp(tl_lerp(d[0], d[1], x.w), tl_lerp(d[2], d[3], x.w), y.w);
+    const realv hi = tl_lerp(tl_lerp(d[4], d[5], x.w), tl_lerp(d[6], d[7], x.w), y.w);
+    return tl_lerp(lo, hi, z.w) * (real_t)(1.0 / 1.0363539);
 }

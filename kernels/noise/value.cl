@@ -36,15 +36,19 @@ inline realv _tl_cubic_row(uintv hm, uintv h0, uintv h1, uintv h2, uintv row, re
 
 TL_INLINE realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period)
 {
-    uintv hx0, hx1, hy0, hy1;
-    realv fx, fy, wx, wy;
-    tl_axis(px, period, TL_PX, 0u, 0, &hx0, &hx1, &fx, &wx);
-    tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 0, &hy0, &hy1, &fy, &wy);
-    realv a = tl_lerp(tl_hash_signed(tl_hash_restv(hx0 ^ hy0)),
-                      tl_hash_signed(tl_hash_restv(hx1 ^ hy0)), wx);
-    realv b = tl_lerp(tl_hash_signed(tl_hash_restv(hx0 ^ hy1)),
-                      tl_hash_signed(tl_hash_restv(hx1 ^ hy1)), wx);
-    return tl_lerp(a, b, wy);
+    const tl_axis_t x = tl_axis(px, period, TL_PX, 0u, 0);
+    const tl_axis_t y = tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 0);
+    realv v[4];  // corner (i, j) at v[i + 2j]
+    if (x.one_cell & y.one_cell) {
+#define _TL_V2(i, j) (realv)(tl_hash_signed1(tl_hash_rest1(x.s##i ^ y.s##j)))
+        v[0] = _TL_V2(0, 0), v[1] = _TL_V2(1, 0), v[2] = _TL_V2(0, 1), v[3] = _TL_V2(1, 1);
+#undef _TL_V2
+    } else {
+#define _TL_V2(i, j) tl_hash_signed(tl_hash_restv(x.h##i ^ y.h##j))
+        v[0] = _TL_V2(0, 0), v[1] = _TL_V2(1, 0), v[2] = _TL_V2(0, 1), v[3] = _TL_V2(1, 1);
+#undef _TL_V2
+    }
+    return tl_lerp(tl_lerp(v[0], v[1], x.w), tl_lerp(v[2], v[3], x.w), y.w);
 }
 
 TL_INLINE realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period)
@@ -65,18 +69,26 @@ TL_INLINE realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period)
 
 TL_INLINE realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
-    uintv hx0, hx1, hy0, hy1, hz0, hz1;
-    realv fx, fy, fz, wx, wy, wz;
-    tl_axis(px, period, TL_PX, 0u, 0, &hx0, &hx1, &fx, &wx);
-    tl_axis(py, period, TL_PY, 0u, 0, &hy0, &hy1, &fy, &wy);
-    tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 0, &hz0, &hz1, &fz, &wz);
-#define _TL_V3(hx, hy, hz) tl_hash_signed(tl_hash_restv((hx) ^ (hy) ^ (hz)))
-    realv lo = tl_lerp(tl_lerp(_TL_V3(hx0, hy0, hz0), _TL_V3(hx1, hy0, hz0), wx),
-                       tl_lerp(_TL_V3(hx0, hy1, hz0), _TL_V3(hx1, hy1, hz0), wx), wy);
-    realv hi = tl_lerp(tl_lerp(_TL_V3(hx0, hy0, hz1), _TL_V3(hx1, hy0, hz1), wx),
-                       tl_lerp(_TL_V3(hx0, hy1, hz1), _TL_V3(hx1, hy1, hz1), wx), wy);
+    const tl_axis_t x = tl_axis(px, period, TL_PX, 0u, 0);
+    const tl_axis_t y = tl_axis(py, period, TL_PY, 0u, 0);
+    const tl_axis_t z = tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 0);
+    realv v[8];  // corner (i, j, k) at v[i + 2j + 4k]
+    if (x.one_cell & y.one_cell & z.one_cell) {
+#define _TL_V3(i, j, k) (realv)(tl_hash_signed1(tl_hash_rest1(x.s##i ^ y.s##j ^ z.s##k)))
+        v[0] = _TL_V3(0, 0, 0), v[1] = _TL_V3(1, 0, 0), v[2] = _TL_V3(0, 1, 0);
+        v[3] = _TL_V3(1, 1, 0), v[4] = _TL_V3(0, 0, 1), v[5] = _TL_V3(1, 0, 1);
+        v[6] = _TL_V3(0, 1, 1), v[7] = _TL_V3(1, 1, 1);
 #undef _TL_V3
-    return tl_lerp(lo, hi, wz);
+    } else {
+#define _TL_V3(i, j, k) tl_hash_signed(tl_hash_restv(x.h##i ^ y.h##j ^ z.h##k))
+        v[0] = _TL_V3(0, 0, 0), v[1] = _TL_V3(1, 0, 0), v[2] = _TL_V3(0, 1, 0);
+        v[3] = _TL_V3(1, 1, 0), v[4] = _TL_V3(0, 0, 1), v[5] = _TL_V3(1, 0, 1);
+        v[6] = _TL_V3(0, 1, 1), v[7] = _TL_V3(1, 1, 1);
+#undef _TL_V3
+    }
+    const realv lo = tl_lerp(tl_lerp(v[0], v[1], x.w), tl_lerp(v[2], v[3], x.w), y.w);
+    const realv hi = tl_lerp(tl_lerp(v[4], v[5], x.w), tl_lerp(v[6], v[7], x.w), y.w);
+    return tl_lerp(lo, hi, z.w);
 }
 
 TL_INLINE realv tl_value3_cubic(coordv px, coordv py, coordv pz, uint seed, coord_t period)

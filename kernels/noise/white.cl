@@ -7,19 +7,19 @@
 
 TL_INLINE realv tl_white2(coordv px, coordv py, uint seed, coord_t period)
 {
-    uintv hx0, hx1, hy0, hy1;
-    realv fx, fy, wx, wy;
-    tl_axis(px, period, TL_PX, 0u, 0, &hx0, &hx1, &fx, &wx);
-    tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 0, &hy0, &hy1, &fy, &wy);
-    return tl_hash_unit(tl_hash_restv(hx0 ^ hy0));
+    const tl_axis_t x = tl_axis(px, period, TL_PX, 0u, 0);
+    const tl_axis_t y = tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 0);
+    if (x.one_cell & y.one_cell)
+        return (realv)(tl_hash_unit1(tl_hash_rest1(x.s0 ^ y.s0)));
+    return tl_hash_unit(tl_hash_restv(x.h0 ^ y.h0));
 }
 
 TL_INLINE realv tl_white3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
-    uintv hx0, hx1, hy0, hy1, hz0, hz1;
-    realv fx, fy, fz, wx, wy, wz;
-    tl_axis(px, period, TL_PX, 0u, 0, &hx0, &hx1, &fx, &wx);
-    tl_axis(py, period, TL_PY, 0u, 0, &hy0, &hy1, &fy, &wy);
-    tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 0, &hz0, &hz1, &fz, &wz);
-    return tl_hash_unit(tl_hash_restv(hx0 ^ hy0 ^ hz0));
+    const tl_axis_t x = tl_axis(px, period, TL_PX, 0u, 0);
+    const tl_axis_t y = tl_axis(py, period, TL_PY, 0u, 0);
+    const tl_axis_t z = tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 0);
+    if (x.one_cell & y.one_cell & z.one_cell)
+        return (realv)(tl_hash_unit1(tl_hash_rest1(x.s0 ^ y.s0 ^ z.s0)));
+    return tl_hash_unit(tl_hash_restv(x.h0 ^ y.h0 ^ z.h0));
 }
