@@ -166,6 +166,13 @@ def _fuses_rows(order):
     return "fuse" in kinds and "avoid" not in kinds
 
 
+def _unrolls_rows(order):
+    """Whether the grid kernel's row loop is unrolled (TL_UNROLL_GRID_ROWS): for graphs
+    without loops (``has_loop``: fractals, Voronoi), whose rows then interleave (perlin 2D
+    +8%, 3D +15%, value noise +12%); a loop would be copied per row (fbm-8 3D -5%)."""
+    return not any(getattr(node, "has_loop", False) for node in order)
+
+
 def generate(root, facts, precision, out_dtype, *, order=None):
     """Return the :class:`Generated` program for ``root`` on a device with ``facts``.
 
@@ -234,6 +241,7 @@ def generate(root, facts, precision, out_dtype, *, order=None):
         f"#define TL_FIELD_ROWS {rows}",
         # F(0) F(1) ... F(rows - 1): lets field/entry.cl write the rows out, not loop
         "#define TL_FOR_FIELD_ROWS(F) " + " ".join(f"F({i})" for i in range(rows)),
+        f"#define TL_UNROLL_GRID_ROWS {int(_unrolls_rows(order))}",
         "#pragma OPENCL FP_CONTRACT OFF",
         '#include "common/types.cl"',
         "#define TL_EXTRA_PARAMS "

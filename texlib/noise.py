@@ -219,6 +219,7 @@ class Fractal(Field):
     """A sum of octaves of a base generator, looped inside the kernel."""
 
     n_uints = 2  # seed, octaves
+    has_loop = True  # the octaves (codegen._unrolls_rows)
 
     def __init__(self, kind, base, octaves, lacunarity, gain):
         self.kind, self.base = kind, base

@@ -49,6 +49,7 @@ class Voronoi(Generator):
     """A Voronoi generator node (2D)."""
 
     row_fusion = "avoid"  # its searches gain nothing from fused rows (codegen._fuses_rows)
+    has_loop = True  # its cell searches (codegen._unrolls_rows)
 
     def __init__(self, at, scale, seed, tileable, jitter, metric, exponent, output, smoothness):
         super().__init__(

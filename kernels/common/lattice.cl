@@ -214,19 +214,23 @@ _TL_DEFINE_NONE(_tl_none64, ulong)
 // 1 when the compiler proves that every lane of p has lane 0's bits (a splat: the grid's y):
 // the test folds to a constant there, and elsewhere the code for uniform lanes is left out
 // (lanes that happen to be equal take the one-cell path, with the same bits). Without
-// __builtin_constant_p, never.
+// __builtin_constant_p, never. Its argument must be a variable: on an expression with a call
+// clang answers 0 before inlining.
+inline int _tl_known_uniform(coordv p)
+{
 #if TL_W == 1
-#define _tl_known_uniform(p) 1
+    return 1;
 #elif defined(__has_builtin) && __has_builtin(__builtin_constant_p)
 #if TL_COORD_DOUBLE
-#define _TL_UNIFORM(p) _tl_none64(TL_AS(ulong, p) ^ as_ulong(_TL_LANE0(p)))
+    const int uniform = _tl_none64(TL_AS(ulong, p) ^ as_ulong(_TL_LANE0(p)));
 #else
-#define _TL_UNIFORM(p) _tl_none32(TL_AS(uint, p) ^ as_uint(_TL_LANE0(p)))
+    const int uniform = _tl_none32(TL_AS(uint, p) ^ as_uint(_TL_LANE0(p)));
 #endif
-#define _tl_known_uniform(p) (__builtin_constant_p(_TL_UNIFORM(p)) && _TL_UNIFORM(p))
+    return __builtin_constant_p(uniform) && uniform;
 #else
-#define _tl_known_uniform(p) 0
+    return 0;
 #endif
+}
 
 // The scalar twin of _tl_split_clamped, for uniform axes. Any exact floor gives its bits: the
 // vector splits all return fl(p - floor(p)) and the low 32 bits of floor(p), with the same
@@ -291,6 +295,9 @@ TL_INLINE tl_axis_t tl_axis(coordv p, coord_t period, uint prime, uint salt, int
     a.s1 = _TL_LANE0(a.h1);
 #if TL_W == 1
     a.one_cell = 1;
+#elif defined(__has_builtin) && __has_builtin(__builtin_reduce_and)
+    // a compare into a mask register and one test of it (the OR tree costs fbm 10-15%)
+    a.one_cell = __builtin_reduce_and(a.h0 == (uintv)(a.s0)) != 0;
 #else
     a.one_cell = _tl_none32(a.h0 ^ a.s0);
 #endif

@@ -4,7 +4,8 @@
 //   void tl_field(const coordv *xs, const coordv *ys, __global const coord_t *P,
 //                 __global const uint *U, realv *out TL_EXTRA_PARAMS)
 // that evaluates the fused graph at TL_FIELD_ROWS vectors of TL_W sample points (xs[i],
-// ys[i]) into out[i * TL_CHANNELS + k], and defines TL_CHANNELS, TL_FIELD_ROWS and tl_out_t
+// ys[i]) into out[i * TL_CHANNELS + k], and defines TL_CHANNELS, TL_FIELD_ROWS,
+// TL_FOR_FIELD_ROWS(F) (F(0) ... F(TL_FIELD_ROWS - 1)), TL_UNROLL_GRID_ROWS and tl_out_t
 // (float or double, also named by the macro TL_OUT_T). P holds the graph's numbers (scales,
 // gains, constants), U its integers (seeds, octave counts): they are arguments, so a new value
 // never needs a rebuild.
@@ -69,6 +70,9 @@ __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
     // (common/lattice.cl) are chosen at compile time, also inside a fused octave loop.
 #define _TL_X(i) x,
 #define _TL_Y(i) (coordv)(y0 + ((coord_t)(gy + r0 + g + (i)) + (coord_t)0.5) * dy),
+#if TL_UNROLL_GRID_ROWS  // graphs without loops (codegen._unrolls_rows)
+#pragma unroll
+#endif
     for (int g = 0; g < TL_GRID_ROWS; g += TL_FIELD_ROWS) {
         const coordv xs[TL_FIELD_ROWS] = {TL_FOR_FIELD_ROWS(_TL_X)};
         const coordv ys[TL_FIELD_ROWS] = {TL_FOR_FIELD_ROWS(_TL_Y)};
