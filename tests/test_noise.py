@@ -500,6 +500,27 @@ def test_one_cell_vectors_give_the_per_lane_bits(region, precision):
         _check_one_cell_bits(field, region, precision)
 
 
+def test_vector_widths_give_the_same_bits(monkeypatch):
+    # 16 float lanes on AVX-512 look the gradients up by a permute (noise/gradient.cl), other
+    # widths select them: the same coefficients, so the same bits
+    import dataclasses
+
+    import texlib.field as field_module
+
+    fields = _uniform_axis_fields() + _one_cell_fields()
+    X, Y = _grid_points((-3.7, -2.2, -1.1, 0.4), True)
+    want = [field.sample(X.ravel(), Y.ravel()) for field in fields]
+    real_facts = field_module.context_facts
+    monkeypatch.setattr(
+        field_module,
+        "context_facts",
+        lambda ctx: dataclasses.replace(real_facts(ctx), vector_width=8),
+    )
+    for field, expected in zip(fields, want, strict=True):
+        assert "#define TL_W 8\n" in tl.show_source(field)
+        assert_array_equal(field.sample(X.ravel(), Y.ravel()), expected, err_msg=field.describe())
+
+
 @pytest.mark.parametrize(
     "device", [{"fp64": False}, {"vector_width": 8}, {"vector_width": 4, "fp64": False}]
 )
