@@ -259,11 +259,14 @@ inline void _tl_split_clamped1(coord_t p, uint *cell, real_t *f)
 //             else f (a compile-time constant)
 //   one_cell  1 when every lane lies in one cell; then s0 and s1 are h0 and h1 as scalars, and
 //             a noise can hash its corners once instead of per lane
+//   uniform   1 where the compiler proved every lane equal (a compile-time constant)
+//   cell      each lane's cell
 typedef struct {
     uintv h0, h1;
     realv f, w;
     uint s0, s1;
-    int one_cell;
+    int one_cell, uniform;
+    uintv cell;
 } tl_axis_t;
 
 // An untiled p known to be uniform takes the scalar twins; otherwise every lane is split. The
@@ -283,13 +286,16 @@ TL_INLINE tl_axis_t tl_axis(coordv p, coord_t period, uint prime, uint salt, int
         a.h1 = (uintv)(a.s1);
         a.f = (realv)(f1);
         a.w = (realv)(fade ? tl_fade5_1(f1) : f1);
-        a.one_cell = 1;
+        a.one_cell = a.uniform = 1;
+        a.cell = (uintv)(cell);
         return a;
     }
-    uintv h0, h1;
-    tl_lattice2h(p, period, prime, &h0, &h1, &a.f);
+    uintv c1;
+    tl_lattice2(p, period, &a.cell, &c1, &a.f);
+    const uintv h0 = a.cell * prime;
     a.h0 = tl_hash_foldv(h0 ^ salt);
-    a.h1 = tl_hash_foldv(h1 ^ salt);
+    a.h1 = tl_hash_foldv((period > (coord_t)0 ? c1 * prime : h0 + prime) ^ salt);
+    a.uniform = 0;
     a.w = fade ? tl_fade5(a.f) : a.f;
     a.s0 = _TL_LANE0(a.h0);
     a.s1 = _TL_LANE0(a.h1);
@@ -303,3 +309,27 @@ TL_INLINE tl_axis_t tl_axis(coordv p, coord_t period, uint prime, uint salt, int
 #endif
     return a;
 }
+
+// ---- a table of cells ------------------------------------------------------------------------
+// Lanes of an untiled axis that span at most 15 cells, from lane 0's cell c (neighbouring
+// pixels of a noise whose cells are wider than a pixel) need the hash terms of cells c .. c+15
+// only: one vector of them, terms[m] = fold((c + m) prime ^ salt), that each lane indexes by
+// its offset o = cell - c (o and o + 1 <= 15). A noise then hashes its corners once per cell
+// (a vector over cells) and gives each lane its own by a permute (TL_PERMUTE: AVX-512, 16
+// float lanes). Returns 1 when every lane's o <= 14.
+#if TL_W == 16 && !TL_REAL_DOUBLE && defined(__AVX512F__) && defined(__has_builtin)
+#if __has_builtin(__builtin_ia32_permvarsf512)
+#define TL_PERMUTE(v, i) __builtin_ia32_permvarsf512(v, TL_AS(int, i))
+#endif
+#endif
+
+#ifdef TL_PERMUTE
+inline int tl_axis_table(const tl_axis_t *a, coord_t period, uint prime, uint salt,
+                         uintv *terms, uintv *o)
+{
+    const uint c = _TL_LANE0(a->cell);
+    *o = a->cell - c;
+    *terms = tl_hash_foldv(((uintv)(c) + TL_CONVERT(uint, TL_IOTA)) * prime ^ salt);
+    return period <= (coord_t)0 && __builtin_reduce_and(*o <= 14u) != 0;
+}
+#endif

@@ -59,12 +59,9 @@ inline realv _tl_grad3_1(uint h, realv x, realv y, realv z)
     return _TL_G3X[g] * x + _TL_G3Y[g] * y + _TL_G3Z[g] * z;
 }
 
-// table[i] per lane, for 16 float lanes on AVX-512 (vpermps); otherwise the select forms.
-#if TL_W == 16 && !TL_REAL_DOUBLE && defined(__AVX512F__) && defined(__has_builtin)
-#if __has_builtin(__builtin_ia32_permvarsf512)
-#define _TL_LOOKUP(table, i)                                                                  \
-    __builtin_ia32_permvarsf512(*(__constant realv *)(table), TL_AS(int, i))
-#endif
+// table[i] per lane, where lanes permute (common/lattice.cl); otherwise the select forms.
+#ifdef TL_PERMUTE
+#define _TL_LOOKUP(table, i) TL_PERMUTE(*(__constant realv *)(table), i)
 #endif
 
 // v with its sign flipped where bit `bit` of h is set. Float values flip by XOR-ing that bit,
@@ -117,11 +114,27 @@ TL_INLINE realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period)
     const tl_axis_t y = tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 1);
     const realv gx = x.f - (real_t)1, gy = y.f - (real_t)1;
     realv d00, d10, d01, d11;
+#ifdef TL_PERMUTE
+    uintv hx, o;
+#endif
     if (x.one_cell & y.one_cell) {
         d00 = _tl_grad2_1(tl_hash_rest1(x.s0 ^ y.s0), x.f, y.f);
         d10 = _tl_grad2_1(tl_hash_rest1(x.s1 ^ y.s0), gx, y.f);
         d01 = _tl_grad2_1(tl_hash_rest1(x.s0 ^ y.s1), x.f, gy);
         d11 = _tl_grad2_1(tl_hash_rest1(x.s1 ^ y.s1), gx, gy);
+#ifdef TL_PERMUTE
+    } else if (y.uniform && tl_axis_table(&x, period, TL_PX, 0u, &hx, &o)) {
+        // a uniform y: each cell's corner is cx fx + t with t = cy fy the same in all lanes
+        // of the cell, so both are tabulated per cell and permuted to the lanes
+        const uintv o1 = o + 1u;
+        const uintv g0 = tl_hash_restv(hx ^ y.s0) >> 29, g1 = tl_hash_restv(hx ^ y.s1) >> 29;
+        const realv cx0 = _TL_LOOKUP(_TL_G2X, g0), t0 = _TL_LOOKUP(_TL_G2Y, g0) * y.f;
+        const realv cx1 = _TL_LOOKUP(_TL_G2X, g1), t1 = _TL_LOOKUP(_TL_G2Y, g1) * gy;
+        d00 = TL_PERMUTE(cx0, o) * x.f + TL_PERMUTE(t0, o);
+        d10 = TL_PERMUTE(cx0, o1) * gx + TL_PERMUTE(t0, o1);
+        d01 = TL_PERMUTE(cx1, o) * x.f + TL_PERMUTE(t1, o);
+        d11 = TL_PERMUTE(cx1, o1) * gx + TL_PERMUTE(t1, o1);
+#endif
     } else {
         d00 = _tl_grad2(tl_hash_restv(x.h0 ^ y.h0), x.f, y.f);
         d10 = _tl_grad2(tl_hash_restv(x.h1 ^ y.h0), gx, y.f);
@@ -138,6 +151,9 @@ TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t p
     const tl_axis_t z = tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 1);
     const realv gx = x.f - (real_t)1, gy = y.f - (real_t)1, gz = z.f - (real_t)1;
     realv d[8];  // corner (i, j, k) at d[i + 2j + 4k]
+#ifdef TL_PERMUTE
+    uintv hx, o;
+#endif
     if (x.one_cell & y.one_cell & z.one_cell) {
 #define _TL_G3(i, j, k, fx, fy, fz)                                                           \
     _tl_grad3_1(tl_hash_rest1(x.s##i ^ y.s##j ^ z.s##k), fx, fy, fz)
@@ -150,6 +166,22 @@ TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t p
         d[6] = _TL_G3(0, 1, 1, x.f, gy, gz);
         d[7] = _TL_G3(1, 1, 1, gx, gy, gz);
 #undef _TL_G3
+#ifdef TL_PERMUTE
+    } else if (y.uniform && z.uniform && tl_axis_table(&x, period, TL_PX, 0u, &hx, &o)) {
+        // uniform y and z: per cell, cx and t = cy fy + cz fz (the same bits as the per-lane
+        // sum: two of the three terms are nonzero), permuted to the lanes
+        const uintv o1 = o + 1u;
+        for (int jk = 0; jk < 4; ++jk) {
+            const int j = jk & 1, k = jk >> 1;
+            const uint hyz = (j ? y.s1 : y.s0) ^ (k ? z.s1 : z.s0);
+            const uintv g = tl_hash_restv(hx ^ hyz) >> 28;
+            const realv cx = _TL_LOOKUP(_TL_G3X, g);
+            const realv t = _TL_LOOKUP(_TL_G3Y, g) * (j ? gy : y.f) +
+                            _TL_LOOKUP(_TL_G3Z, g) * (k ? gz : z.f);
+            d[2 * jk] = TL_PERMUTE(cx, o) * x.f + TL_PERMUTE(t, o);
+            d[2 * jk + 1] = TL_PERMUTE(cx, o1) * gx + TL_PERMUTE(t, o1);
+        }
+#endif
     } else {
 #define _TL_G3(i, j, k, fx, fy, fz) _tl_grad3(tl_hash_restv(x.h##i ^ y.h##j ^ z.h##k), fx, fy, fz)
         d[0] = _TL_G3(0, 0, 0, x.f, y.f, z.f);
