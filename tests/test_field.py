@@ -370,13 +370,17 @@ def test_fast_mode_keeps_huge_coordinates_exact():
 
 
 def test_fused_rows_give_the_bits_of_single_rows(monkeypatch):
-    # On CPU devices a fractal of a 2D lattice noise evaluates grid_rows rows in one octave
+    # On CPU devices a fractal of a lattice noise evaluates grid_rows rows in one octave
     # loop (codegen._fuses_rows); every row must come out as it does alone
     from texlib import codegen
 
-    x, _y = tl.coords()
+    x, y = tl.coords()
     fields = [
         tl.fbm(tl.perlin(scale=5, seed=1), octaves=5),
+        tl.fbm(tl.perlin(scale=3, seed=7, at=(x, y, 0.4)), octaves=4),
+        tl.fbm(tl.perlin(scale=4, seed=8, tileable=True), octaves=3),
+        tl.turbulence(tl.value_noise(scale=3, seed=9, interp="bicubic"), octaves=3),
+        tl.ridged(tl.value_noise(scale=3, seed=9, at=(y, x, x - y)), octaves=3),
         tl.ridged(tl.perlin(scale=3, seed=2), octaves=4) * tl.sin(x * 3),
         tl.turbulence(tl.value_noise(scale=4, seed=3), octaves=3) + tl.fbm(tl.perlin(seed=4)),
         tl.stack(tl.fbm(tl.perlin(scale=4, seed=5), octaves=3), x * 2, tl.perlin(seed=6)),

@@ -157,10 +157,10 @@ def _fuses_rows(order):
 
     A fractal's octave loop is too big for the compiler to unroll the grid kernel's row loop,
     so it would run row after row; emitted once with every row's octave in its body, the rows
-    share their x-only work (x split, hash terms, fade) and interleave (fbm-8 2D +11-13%).
-    Which fractals ask for it is ``Fractal.row_fusion`` (untiled 2D lattice noises; 3D,
-    tiled and bicubic bases gained nothing). Voronoi's searches gain nothing either and would
-    be copied per row, so a graph with one keeps single rows.
+    share their x-only work (x split, cells, hash terms, fade) and interleave (fbm-8 2D
+    +11-13%, 3D +40%). Fractals of lattice noises ask for it (``Fractal.row_fusion``).
+    Voronoi's searches gained little (+7% for fbm-4) for a copy of each search per row in
+    the program, so a graph with one keeps single rows.
     """
     kinds = [getattr(node, "row_fusion", None) for node in order]
     return "fuse" in kinds and "avoid" not in kinds

@@ -226,13 +226,12 @@ class Fractal(Field):
         self.inputs = base.inputs
         self.includes = (*base.includes, "noise/fractal.cl")
         self.octaves, self.lacunarity, self.gain = octaves, lacunarity, gain
-        # fused rows (codegen._fuses_rows) gained 10-13% on untiled 2D lattice noises (fbm-8
-        # perlin, ridged perlin, fbm of bilinear value noise) and nothing on 3D, tiled or
-        # bicubic bases, while every fused row adds a copy of the noise to the program (a cold
-        # build +0.5 s); Voronoi bases must not fuse
-        cheap_2d = base.function in ("tl_perlin2", "tl_value2_linear", "tl_white2")
-        fuses = cheap_2d and not base.tileable
-        self.row_fusion = getattr(base, "row_fusion", None) or ("fuse" if fuses else None)
+        # fused rows (codegen._fuses_rows): since the noises share the x axis's cells and
+        # take uniform axes at compile time, every lattice base gains (2048^2 A/B: fbm-8 3D
+        # perlin +40%, ridged 3D +35%, fbm of 3D value noise +29%, tiled 3D +17%, bicubic
+        # 2D +12%), for a copy of the noise per fused row in the program (a longer cold
+        # build); Voronoi bases keep single rows (their row_fusion)
+        self.row_fusion = getattr(base, "row_fusion", None) or "fuse"
         self.n_reals = 3 + len(base.extra)  # scale, lacunarity, gain, the base's extras
 
     def key(self):
