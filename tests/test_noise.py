@@ -500,25 +500,34 @@ def test_one_cell_vectors_give_the_per_lane_bits(region, precision):
         _check_one_cell_bits(field, region, precision)
 
 
-def test_vector_widths_give_the_same_bits(monkeypatch):
-    # 16 float lanes on AVX-512 look the gradients up by a permute (noise/gradient.cl), other
-    # widths select them: the same coefficients, so the same bits
+@pytest.mark.parametrize(
+    "device",
+    [{"vector_width": 8}, {"vector_width": 1, "vector_width_double": 1, "grid_rows": 1}],
+    ids=["8 lanes", "1 lane (GPU)"],
+)
+def test_vector_widths_give_the_same_bits(monkeypatch, device):
+    # 16 float lanes on AVX-512 look the gradients up by a permute and tabulate cells (noise/
+    # gradient.cl), 8 lanes select them, 1 lane (a GPU's width) takes every axis as uniform:
+    # the same arithmetic, so the same bits, for renders and samples
     import dataclasses
 
     import texlib.field as field_module
 
     fields = _uniform_axis_fields() + _one_cell_fields()
-    X, Y = _grid_points((-3.7, -2.2, -1.1, 0.4), True)
-    want = [field.sample(X.ravel(), Y.ravel()) for field in fields]
+    region = (-3.7, -2.2, -1.1, 0.4)
+    X, Y = _grid_points(region, True)
+    want = [
+        (field.sample(X.ravel(), Y.ravel()), field.render((64, 64), region=region))
+        for field in fields
+    ]
     real_facts = field_module.context_facts
     monkeypatch.setattr(
-        field_module,
-        "context_facts",
-        lambda ctx: dataclasses.replace(real_facts(ctx), vector_width=8),
+        field_module, "context_facts", lambda ctx: dataclasses.replace(real_facts(ctx), **device)
     )
-    for field, expected in zip(fields, want, strict=True):
-        assert "#define TL_W 8\n" in tl.show_source(field)
-        assert_array_equal(field.sample(X.ravel(), Y.ravel()), expected, err_msg=field.describe())
+    for field, (samples, image) in zip(fields, want, strict=True):
+        assert f"#define TL_W {device['vector_width']}\n" in tl.show_source(field)
+        assert_array_equal(field.sample(X.ravel(), Y.ravel()), samples, err_msg=field.describe())
+        assert_array_equal(field.render((64, 64), region=region), image, err_msg=field.describe())
 
 
 @pytest.mark.parametrize(
