@@ -463,6 +463,8 @@ def _one_cell_fields():
         tl.perlin(scale=2, seed=4, at=(y, 0.61, x)),
         tl.value_noise(scale=2, seed=5),
         tl.value_noise(scale=2, seed=5, at=(x, y, -0.37)),
+        tl.value_noise(scale=2, seed=5, interp="bicubic"),
+        tl.fbm(tl.value_noise(scale=2, seed=5, interp="bicubic", tileable=True), octaves=3),
         tl.white_noise(scale=3, seed=6),
         tl.white_noise(scale=3, seed=6, at=(x, 0.2, y)),
         tl.fbm(tl.perlin(scale=1.5, seed=7), octaves=5),

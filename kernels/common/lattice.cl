@@ -232,6 +232,19 @@ inline int _tl_known_uniform(coordv p)
 #endif
 }
 
+// 1 when every lane of h has lane 0's value: a compare into a mask register and one test of
+// it where the compiler has __builtin_reduce_and (the OR tree cost fbm 10-15%).
+inline int tl_lanes_equal(uintv h)
+{
+#if TL_W == 1
+    return 1;
+#elif defined(__has_builtin) && __has_builtin(__builtin_reduce_and)
+    return __builtin_reduce_and(h == (uintv)(_TL_LANE0(h))) != 0;
+#else
+    return _tl_none32(h ^ _TL_LANE0(h));
+#endif
+}
+
 // The scalar twin of _tl_split_clamped, for uniform axes. Any exact floor gives its bits: the
 // vector splits all return fl(p - floor(p)) and the low 32 bits of floor(p), with the same
 // clamping, and NaN gives cell 0 and a NaN fraction.
@@ -299,14 +312,7 @@ TL_INLINE tl_axis_t tl_axis(coordv p, coord_t period, uint prime, uint salt, int
     a.w = fade ? tl_fade5(a.f) : a.f;
     a.s0 = _TL_LANE0(a.h0);
     a.s1 = _TL_LANE0(a.h1);
-#if TL_W == 1
-    a.one_cell = 1;
-#elif defined(__has_builtin) && __has_builtin(__builtin_reduce_and)
-    // a compare into a mask register and one test of it (the OR tree costs fbm 10-15%)
-    a.one_cell = __builtin_reduce_and(a.h0 == (uintv)(a.s0)) != 0;
-#else
-    a.one_cell = _tl_none32(a.h0 ^ a.s0);
-#endif
+    a.one_cell = tl_lanes_equal(a.h0);
     return a;
 }
 

@@ -60,6 +60,32 @@ TL_INLINE realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period)
     tl_catmull_rom(fx, &ax, &a0, &a1, &a2);
     tl_catmull_rom(fy, &bm, &b0, &b1, &b2);
     uint s = tl_hash_mix1(seed);
+    if (tl_lanes_equal(h0) & tl_lanes_equal(y0)) {
+        // every lane in one cell: the 16 lattice values once, in scalar code (the same sums)
+        realv rows[4];
+#if TL_W == 16
+        // the 16 taps as the lanes of one vector: one vector hash, then a broadcast per tap
+        const uint xm = hm.s0, x0 = h0.s0, x1 = h1.s0, x2 = h2.s0;
+        const uint r0 = ym.s0 ^ s, r1 = y0.s0 ^ s, r2 = y1.s0 ^ s, r3 = y2.s0 ^ s;
+        const uintv taps = (uintv)(xm, x0, x1, x2, xm, x0, x1, x2, xm, x0, x1, x2, xm, x0, x1, x2) ^
+                           (uintv)(r0, r0, r0, r0, r1, r1, r1, r1, r2, r2, r2, r2, r3, r3, r3, r3);
+        const realv v = tl_hash_signed(tl_hash_mixv(taps));
+        rows[0] = ax * v.s0 + a0 * v.s1 + a1 * v.s2 + a2 * v.s3;
+        rows[1] = ax * v.s4 + a0 * v.s5 + a1 * v.s6 + a2 * v.s7;
+        rows[2] = ax * v.s8 + a0 * v.s9 + a1 * v.sa + a2 * v.sb;
+        rows[3] = ax * v.sc + a0 * v.sd + a1 * v.se + a2 * v.sf;
+#else
+        const uintv ys[4] = {ym, y0, y1, y2};
+        for (int j = 0; j < 4; ++j) {
+            const uint r = _TL_LANE0(ys[j]) ^ s;
+            rows[j] = ax * tl_hash_signed1(tl_hash_mix1(_TL_LANE0(hm) ^ r)) +
+                      a0 * tl_hash_signed1(tl_hash_mix1(_TL_LANE0(h0) ^ r)) +
+                      a1 * tl_hash_signed1(tl_hash_mix1(_TL_LANE0(h1) ^ r)) +
+                      a2 * tl_hash_signed1(tl_hash_mix1(_TL_LANE0(h2) ^ r));
+        }
+#endif
+        return (bm * rows[0] + b0 * rows[1] + b1 * rows[2] + b2 * rows[3]) * (real_t)0.64;
+    }
     realv sum = bm * _tl_cubic_row(hm, h0, h1, h2, ym ^ s, ax, a0, a1, a2) +
                 b0 * _tl_cubic_row(hm, h0, h1, h2, y0 ^ s, ax, a0, a1, a2) +
                 b1 * _tl_cubic_row(hm, h0, h1, h2, y1 ^ s, ax, a0, a1, a2) +
