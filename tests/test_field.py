@@ -173,6 +173,26 @@ def test_region_equals_the_same_pixels_of_the_whole_bit_for_bit(shape, block):
     assert_array_equal(tile, whole[r0:r1, c0:c1])
 
 
+@pytest.mark.parametrize("precision", ["float32", "fast", "float64"])
+def test_noise_regions_equal_the_whole_in_every_precision(precision):
+    # A region's vectors of 16 pixels start at other columns than the whole render's, so the
+    # noises take other paths for the same pixel (one cell, a table of cells, per lane): all
+    # must give the same bits, also under relaxed math
+    x, y = tl.coords()
+    fields = [
+        tl.perlin(scale=3, seed=1) + tl.perlin(scale=40, seed=2, at=(x, y, 0.3)),
+        tl.fbm(tl.perlin(scale=2, seed=3), octaves=7),
+        tl.value_noise(scale=3, seed=4, interp="bicubic") * tl.white_noise(scale=5, seed=5),
+        tl.ridged(tl.value_noise(scale=2, seed=6, at=(x, y, 0.7)), octaves=5),
+    ]
+    shape, (r0, r1, c0, c1) = (40, 200), (3, 29, 7, 150)
+    region = (c0 / 200, r0 / 40, c1 / 200, r1 / 40)
+    for field in fields:
+        whole = field.render(shape, precision=precision)
+        tile = field.render((r1 - r0, c1 - c0), region=region, precision=precision)
+        assert_array_equal(tile, whole[r0:r1, c0:c1], err_msg=field.describe())
+
+
 def test_tiles_assemble_into_the_whole_render():
     field = tl.ridged(tl.value_noise(scale=6, seed=8, interp="bicubic"), octaves=4)
     rows, cols = 90, 150

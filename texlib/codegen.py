@@ -243,6 +243,12 @@ def generate(root, facts, precision, out_dtype, *, order=None):
         "#define TL_FOR_FIELD_ROWS(F) " + " ".join(f"F({i})" for i in range(rows)),
         f"#define TL_UNROLL_GRID_ROWS {int(_unrolls_rows(order))}",
         "#pragma OPENCL FP_CONTRACT OFF",
+        # relaxed math ignores the pragma above; these keep each operation's rounding even
+        # in "fast" mode, where a noise's one-cell and per-lane paths (common/lattice.cl)
+        # must still agree bit for bit (exact regions)
+        "#ifdef __clang__",
+        "#pragma clang fp contract(off) reassociate(off)",
+        "#endif",
         '#include "common/types.cl"',
         "#define TL_EXTRA_PARAMS "
         + "".join(f", __global const float *B{i}" for i in range(n_buffers)),
