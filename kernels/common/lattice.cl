@@ -324,7 +324,7 @@ TL_INLINE tl_axis_t tl_axis(coordv p, coord_t period, uint prime, uint salt, int
 // (a vector over cells) and gives each lane its own by a permute (TL_PERMUTE: AVX-512, 16
 // float lanes). Returns 1 when every lane's o <= 14.
 #if TL_W == 16 && !TL_REAL_DOUBLE && defined(__AVX512F__) && defined(__has_builtin)
-#if __has_builtin(__builtin_ia32_permvarsf512)
+#if __has_builtin(__builtin_ia32_permvarsf512) && __has_builtin(__builtin_reduce_and)
 #define TL_PERMUTE(v, i) __builtin_ia32_permvarsf512(v, TL_AS(int, i))
 #endif
 #endif
