@@ -464,6 +464,7 @@ def _one_cell_fields():
         tl.value_noise(scale=2, seed=5),
         tl.value_noise(scale=2, seed=5, at=(x, y, -0.37)),
         tl.value_noise(scale=2, seed=5, interp="bicubic"),
+        tl.value_noise(scale=2, seed=5, interp="bicubic", at=(x, 0.3, y)),
         tl.fbm(tl.value_noise(scale=2, seed=5, interp="bicubic", tileable=True), octaves=3),
         tl.white_noise(scale=3, seed=6),
         tl.white_noise(scale=3, seed=6, at=(x, 0.2, y)),

@@ -32,6 +32,30 @@ inline realv _tl_cubic_row(uintv hm, uintv h0, uintv h1, uintv h2, uintv row, re
            w2 * tl_hash_signed(tl_hash_mixv(h2 ^ row));
 }
 
+// The 4 rows of taps of a cell that every lane shares: rows[j] = sum_i w_i val(hash(x_i, r[j]))
+// in _tl_cubic_row's order. With 16 lanes the 16 lattice values are one vector hash whose
+// lanes are the taps (i + 4j), each then broadcast; otherwise 16 scalar hashes.
+inline void _tl_cubic_rows1(uint xm, uint x0, uint x1, uint x2, const uint *r, realv wm,
+                            realv w0, realv w1, realv w2, realv *rows)
+{
+#if TL_W == 16
+    const uintv taps = (uintv)(xm, x0, x1, x2, xm, x0, x1, x2, xm, x0, x1, x2, xm, x0, x1, x2) ^
+                       (uintv)(r[0], r[0], r[0], r[0], r[1], r[1], r[1], r[1], r[2], r[2], r[2],
+                               r[2], r[3], r[3], r[3], r[3]);
+    const realv v = tl_hash_signed(tl_hash_mixv(taps));
+    rows[0] = wm * v.s0 + w0 * v.s1 + w1 * v.s2 + w2 * v.s3;
+    rows[1] = wm * v.s4 + w0 * v.s5 + w1 * v.s6 + w2 * v.s7;
+    rows[2] = wm * v.s8 + w0 * v.s9 + w1 * v.sa + w2 * v.sb;
+    rows[3] = wm * v.sc + w0 * v.sd + w1 * v.se + w2 * v.sf;
+#else
+    for (int j = 0; j < 4; ++j)
+        rows[j] = wm * tl_hash_signed1(tl_hash_mix1(xm ^ r[j])) +
+                  w0 * tl_hash_signed1(tl_hash_mix1(x0 ^ r[j])) +
+                  w1 * tl_hash_signed1(tl_hash_mix1(x1 ^ r[j])) +
+                  w2 * tl_hash_signed1(tl_hash_mix1(x2 ^ r[j]));
+#endif
+}
+
 // ---- implementation -------------------------------------------------------------------------
 
 TL_INLINE realv tl_value2_linear(coordv px, coordv py, uint seed, coord_t period)
@@ -61,29 +85,12 @@ TL_INLINE realv tl_value2_cubic(coordv px, coordv py, uint seed, coord_t period)
     tl_catmull_rom(fy, &bm, &b0, &b1, &b2);
     uint s = tl_hash_mix1(seed);
     if (tl_lanes_equal(h0) & tl_lanes_equal(y0)) {
-        // every lane in one cell: the 16 lattice values once, in scalar code (the same sums)
+        // every lane in one cell: the 16 lattice values once (the same sums, so the same bits)
+        const uint r[4] = {_TL_LANE0(ym) ^ s, _TL_LANE0(y0) ^ s, _TL_LANE0(y1) ^ s,
+                           _TL_LANE0(y2) ^ s};
         realv rows[4];
-#if TL_W == 16
-        // the 16 taps as the lanes of one vector: one vector hash, then a broadcast per tap
-        const uint xm = hm.s0, x0 = h0.s0, x1 = h1.s0, x2 = h2.s0;
-        const uint r0 = ym.s0 ^ s, r1 = y0.s0 ^ s, r2 = y1.s0 ^ s, r3 = y2.s0 ^ s;
-        const uintv taps = (uintv)(xm, x0, x1, x2, xm, x0, x1, x2, xm, x0, x1, x2, xm, x0, x1, x2) ^
-                           (uintv)(r0, r0, r0, r0, r1, r1, r1, r1, r2, r2, r2, r2, r3, r3, r3, r3);
-        const realv v = tl_hash_signed(tl_hash_mixv(taps));
-        rows[0] = ax * v.s0 + a0 * v.s1 + a1 * v.s2 + a2 * v.s3;
-        rows[1] = ax * v.s4 + a0 * v.s5 + a1 * v.s6 + a2 * v.s7;
-        rows[2] = ax * v.s8 + a0 * v.s9 + a1 * v.sa + a2 * v.sb;
-        rows[3] = ax * v.sc + a0 * v.sd + a1 * v.se + a2 * v.sf;
-#else
-        const uintv ys[4] = {ym, y0, y1, y2};
-        for (int j = 0; j < 4; ++j) {
-            const uint r = _TL_LANE0(ys[j]) ^ s;
-            rows[j] = ax * tl_hash_signed1(tl_hash_mix1(_TL_LANE0(hm) ^ r)) +
-                      a0 * tl_hash_signed1(tl_hash_mix1(_TL_LANE0(h0) ^ r)) +
-                      a1 * tl_hash_signed1(tl_hash_mix1(_TL_LANE0(h1) ^ r)) +
-                      a2 * tl_hash_signed1(tl_hash_mix1(_TL_LANE0(h2) ^ r));
-        }
-#endif
+        _tl_cubic_rows1(_TL_LANE0(hm), _TL_LANE0(h0), _TL_LANE0(h1), _TL_LANE0(h2), r, ax, a0,
+                        a1, a2, rows);
         return (bm * rows[0] + b0 * rows[1] + b1 * rows[2] + b2 * rows[3]) * (real_t)0.64;
     }
     realv sum = bm * _tl_cubic_row(hm, h0, h1, h2, ym ^ s, ax, a0, a1, a2) +
@@ -129,6 +136,22 @@ TL_INLINE realv tl_value3_cubic(coordv px, coordv py, coordv pz, uint seed, coor
     tl_catmull_rom(fz, &cz[0], &cz[1], &cz[2], &cz[3]);
     uint s = tl_hash_mix1(seed);
     realv sum = (realv)((real_t)0);
+    if (tl_lanes_equal(h0) & tl_lanes_equal(hy[1]) & tl_lanes_equal(hzs[1])) {
+        // every lane in one cell: each plane's 16 lattice values once
+        for (int k = 0; k < 4; ++k) {
+            const uint hz = _TL_LANE0(hzs[k]) ^ s;
+            const uint r[4] = {_TL_LANE0(hy[0]) ^ hz, _TL_LANE0(hy[1]) ^ hz,
+                               _TL_LANE0(hy[2]) ^ hz, _TL_LANE0(hy[3]) ^ hz};
+            realv rows[4];
+            _tl_cubic_rows1(_TL_LANE0(hm), _TL_LANE0(h0), _TL_LANE0(h1), _TL_LANE0(h2), r, ax,
+                            a0, a1, a2, rows);
+            realv plane = (realv)((real_t)0);
+            for (int j = 0; j < 4; ++j)
+                plane += by[j] * rows[j];
+            sum += cz[k] * plane;
+        }
+        return sum * (real_t)0.512;
+    }
     for (int k = 0; k < 4; ++k) {
         uintv hz = hzs[k] ^ s;
         realv plane = (realv)((real_t)0);
