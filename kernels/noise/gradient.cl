@@ -144,6 +144,14 @@ TL_INLINE realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period)
     return tl_lerp(tl_lerp(d00, d10, x.w), tl_lerp(d01, d11, x.w), y.w);
 }
 
+// The 8 corners d[i + 2j + 4k] = G(i, j, k, corner offsets): fractions x.f, y.f, z.f at 0 and
+// gx, gy, gz (f - 1) at 1.
+#define _TL_CORNERS3(G)                                                                       \
+    d[0] = G(0, 0, 0, x.f, y.f, z.f), d[1] = G(1, 0, 0, gx, y.f, z.f),                        \
+    d[2] = G(0, 1, 0, x.f, gy, z.f), d[3] = G(1, 1, 0, gx, gy, z.f),                          \
+    d[4] = G(0, 0, 1, x.f, y.f, gz), d[5] = G(1, 0, 1, gx, y.f, gz),                          \
+    d[6] = G(0, 1, 1, x.f, gy, gz), d[7] = G(1, 1, 1, gx, gy, gz)
+
 TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period)
 {
     const tl_axis_t x = tl_axis(px, period, TL_PX, 0u, 1);
@@ -155,16 +163,8 @@ TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t p
     uintv hx, o;
 #endif
     if (x.one_cell & y.one_cell & z.one_cell) {
-#define _TL_G3(i, j, k, fx, fy, fz)                                                           \
-    _tl_grad3_1(tl_hash_rest1(x.s##i ^ y.s##j ^ z.s##k), fx, fy, fz)
-        d[0] = _TL_G3(0, 0, 0, x.f, y.f, z.f);
-        d[1] = _TL_G3(1, 0, 0, gx, y.f, z.f);
-        d[2] = _TL_G3(0, 1, 0, x.f, gy, z.f);
-        d[3] = _TL_G3(1, 1, 0, gx, gy, z.f);
-        d[4] = _TL_G3(0, 0, 1, x.f, y.f, gz);
-        d[5] = _TL_G3(1, 0, 1, gx, y.f, gz);
-        d[6] = _TL_G3(0, 1, 1, x.f, gy, gz);
-        d[7] = _TL_G3(1, 1, 1, gx, gy, gz);
+#define _TL_G3(i, j, k, fx, fy, fz) _tl_grad3_1(tl_hash_rest1(x.s##i ^ y.s##j ^ z.s##k), fx, fy, fz)
+        _TL_CORNERS3(_TL_G3);
 #undef _TL_G3
 #ifdef TL_PERMUTE
     } else if (y.uniform && z.uniform && tl_axis_table(&x, period, TL_PX, 0u, &hx, &o)) {
@@ -184,14 +184,7 @@ TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t p
 #endif
     } else {
 #define _TL_G3(i, j, k, fx, fy, fz) _tl_grad3(tl_hash_restv(x.h##i ^ y.h##j ^ z.h##k), fx, fy, fz)
-        d[0] = _TL_G3(0, 0, 0, x.f, y.f, z.f);
-        d[1] = _TL_G3(1, 0, 0, gx, y.f, z.f);
-        d[2] = _TL_G3(0, 1, 0, x.f, gy, z.f);
-        d[3] = _TL_G3(1, 1, 0, gx, gy, z.f);
-        d[4] = _TL_G3(0, 0, 1, x.f, y.f, gz);
-        d[5] = _TL_G3(1, 0, 1, gx, y.f, gz);
-        d[6] = _TL_G3(0, 1, 1, x.f, gy, gz);
-        d[7] = _TL_G3(1, 1, 1, gx, gy, gz);
+        _TL_CORNERS3(_TL_G3);
 #undef _TL_G3
     }
     const realv lo = tl_lerp(tl_lerp(d[0], d[1], x.w), tl_lerp(d[2], d[3], x.w), y.w);
