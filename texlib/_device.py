@@ -62,9 +62,9 @@ class DeviceFacts:
         the rows share their x-only work and give the out-of-order core independent
         evaluations to overlap. Against 2 rows (A/B, 2048^2): 2D Perlin +15%, bicubic value
         noise +10%, white noise +50%, marble +5%; Voronoi, whose loops the compiler does not
-        unroll, is unchanged, and fractals of untiled 2D lattice noises evaluate the rows in
-        one octave loop instead (``codegen._fuses_rows``). 8 rows gained a little more on the
-        simple noises but cost Voronoi 5%.
+        unroll, is unchanged, and fractals of lattice noises evaluate the rows in one octave
+        loop instead (``codegen._fuses_rows``). 8 rows gained a little more on the simple
+        noises but cost Voronoi 5%.
     """
 
     name: str

@@ -48,7 +48,7 @@ _EDGE_MAX_EXPONENT = 32.0
 class Voronoi(Generator):
     """A Voronoi generator node (2D)."""
 
-    row_fusion = "avoid"  # its searches gain nothing from fused rows (codegen._fuses_rows)
+    row_fusion = "avoid"  # fused rows gain fbm of it 7%, for a search per row (_fuses_rows)
     has_loop = True  # its cell searches (codegen._unrolls_rows)
 
     def __init__(self, at, scale, seed, tileable, jitter, metric, exponent, output, smoothness):

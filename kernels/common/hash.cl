@@ -48,25 +48,24 @@ _TL_DEFINE_MIX(v, uintv)
 
 // ---- lattice values derived from a hash ----------------------------------------------------
 
-// Uniform in [0, 1): the top 24 bits, exact in float and double. The ...1 forms take one
-// hash (a corner every lane shares) and give the same values.
-inline realv tl_hash_unit(uintv h)
-{
-    return TL_REAL(h >> 8) * (real_t)0x1p-24;
-}
+// Uniform in [0, 1) (unit) and in [-1, 1) (signed): the top 24 bits, exact in float and
+// double. The ...1 forms take one hash (a corner every lane shares) and give the same values.
+#define _TL_DEFINE_VALUES(suffix, type, rtype, convert)                                       \
+    inline rtype tl_hash_unit##suffix(type h)                                                 \
+    {                                                                                         \
+        return convert(h >> 8) * (real_t)0x1p-24;                                             \
+    }                                                                                         \
+    inline rtype tl_hash_signed##suffix(type h)                                               \
+    {                                                                                         \
+        return convert(h >> 8) * (real_t)0x1p-23 - (real_t)1;                                 \
+    }
 
-inline real_t tl_hash_unit1(uint h)
-{
-    return (real_t)(h >> 8) * (real_t)0x1p-24;
-}
-
-// Uniform in [-1, 1): the top 24 bits, exact in float and double.
-inline realv tl_hash_signed(uintv h)
-{
-    return TL_REAL(h >> 8) * (real_t)0x1p-23 - (real_t)1;
-}
-
-inline real_t tl_hash_signed1(uint h)
-{
-    return (real_t)(h >> 8) * (real_t)0x1p-23 - (real_t)1;
-}
+#define _TL_TO_REALV(x) TL_REAL(x)
+#define _TL_TO_REAL1(x) ((real_t)(x))
+_TL_DEFINE_VALUES(, uintv, realv, _TL_TO_REALV)
+#if TL_W > 1
+_TL_DEFINE_VALUES(1, uint, real_t, _TL_TO_REAL1)
+#else
+#define tl_hash_unit1 tl_hash_unit
+#define tl_hash_signed1 tl_hash_signed
+#endif

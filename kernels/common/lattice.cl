@@ -151,11 +151,13 @@ inline void tl_lattice4(coordv p, coord_t period, uintv *cm, uintv *c0, uintv *c
 // so neighbours cost an add instead of a multiply (vector integer multiplies are the slowest
 // instructions in these kernels); tiled cells wrap, so they are multiplied.
 
-TL_INLINE void tl_lattice2h(coordv p, coord_t period, uint prime, uintv *h0, uintv *h1, realv *f)
+// The terms of cells c0 and c0 + 1 (wrapped when tiled) of p; also c0 itself.
+TL_INLINE void tl_lattice2h(coordv p, coord_t period, uint prime, uintv *c0, uintv *h0,
+                            uintv *h1, realv *f)
 {
-    uintv c0, c1;
-    tl_lattice2(p, period, &c0, &c1, f);
-    *h0 = c0 * prime;
+    uintv c1;
+    tl_lattice2(p, period, c0, &c1, f);
+    *h0 = *c0 * prime;
     *h1 = period > (coord_t)0 ? c1 * prime : *h0 + prime;
 }
 
@@ -303,11 +305,10 @@ TL_INLINE tl_axis_t tl_axis(coordv p, coord_t period, uint prime, uint salt, int
         a.cell = (uintv)(cell);
         return a;
     }
-    uintv c1;
-    tl_lattice2(p, period, &a.cell, &c1, &a.f);
-    const uintv h0 = a.cell * prime;
+    uintv h0, h1;
+    tl_lattice2h(p, period, prime, &a.cell, &h0, &h1, &a.f);
     a.h0 = tl_hash_foldv(h0 ^ salt);
-    a.h1 = tl_hash_foldv((period > (coord_t)0 ? c1 * prime : h0 + prime) ^ salt);
+    a.h1 = tl_hash_foldv(h1 ^ salt);
     a.uniform = 0;
     a.w = fade ? tl_fade5(a.f) : a.f;
     a.s0 = _TL_LANE0(a.h0);

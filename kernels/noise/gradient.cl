@@ -191,3 +191,4 @@ TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t p
     const realv hi = tl_lerp(tl_lerp(d[4], d[5], x.w), tl_lerp(d[6], d[7], x.w), y.w);
     return tl_lerp(lo, hi, z.w) * (real_t)(1.0 / 1.0363539);
 }
+#undef _TL_CORNERS3

@@ -106,19 +106,19 @@ TL_INLINE realv tl_value3_linear(coordv px, coordv py, coordv pz, uint seed, coo
     const tl_axis_t y = tl_axis(py, period, TL_PY, 0u, 0);
     const tl_axis_t z = tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 0);
     realv v[8];  // corner (i, j, k) at v[i + 2j + 4k]
+#define _TL_VALUE_CORNERS3(V)                                                                 \
+    v[0] = V(0, 0, 0), v[1] = V(1, 0, 0), v[2] = V(0, 1, 0), v[3] = V(1, 1, 0),               \
+    v[4] = V(0, 0, 1), v[5] = V(1, 0, 1), v[6] = V(0, 1, 1), v[7] = V(1, 1, 1)
     if (x.one_cell & y.one_cell & z.one_cell) {
 #define _TL_V3(i, j, k) (realv)(tl_hash_signed1(tl_hash_rest1(x.s##i ^ y.s##j ^ z.s##k)))
-        v[0] = _TL_V3(0, 0, 0), v[1] = _TL_V3(1, 0, 0), v[2] = _TL_V3(0, 1, 0);
-        v[3] = _TL_V3(1, 1, 0), v[4] = _TL_V3(0, 0, 1), v[5] = _TL_V3(1, 0, 1);
-        v[6] = _TL_V3(0, 1, 1), v[7] = _TL_V3(1, 1, 1);
+        _TL_VALUE_CORNERS3(_TL_V3);
 #undef _TL_V3
     } else {
 #define _TL_V3(i, j, k) tl_hash_signed(tl_hash_restv(x.h##i ^ y.h##j ^ z.h##k))
-        v[0] = _TL_V3(0, 0, 0), v[1] = _TL_V3(1, 0, 0), v[2] = _TL_V3(0, 1, 0);
-        v[3] = _TL_V3(1, 1, 0), v[4] = _TL_V3(0, 0, 1), v[5] = _TL_V3(1, 0, 1);
-        v[6] = _TL_V3(0, 1, 1), v[7] = _TL_V3(1, 1, 1);
+        _TL_VALUE_CORNERS3(_TL_V3);
 #undef _TL_V3
     }
+#undef _TL_VALUE_CORNERS3
     const realv lo = tl_lerp(tl_lerp(v[0], v[1], x.w), tl_lerp(v[2], v[3], x.w), y.w);
     const realv hi = tl_lerp(tl_lerp(v[4], v[5], x.w), tl_lerp(v[6], v[7], x.w), y.w);
     return tl_lerp(lo, hi, z.w);
