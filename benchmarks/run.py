@@ -325,9 +325,9 @@ def other_sections(repeats):
 
 
 def _machine():
-    from texlib._device import context_facts, default_context
+    from texlib._runtime.context import runtime
 
-    facts = context_facts(default_context())
+    facts = runtime().facts
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as info:

@@ -4,21 +4,21 @@ from __future__ import annotations
 
 import doctest
 import importlib
+import pkgutil
 
 import pytest
 
-MODULES = [
-    "texlib",
-    "texlib.field",
-    "texlib.noise",
-    "texlib.patterns",
-    "texlib.voronoi",
-    "texlib.texture",
-    "texlib.io",
-    "texlib.filters",
-    "texlib.resample",
-    "texlib.raster",
-]
+import texlib
+
+# every module of the package (the examples of re-exported names run where they are defined)
+MODULES = sorted(
+    ["texlib"]
+    + [
+        m.name
+        for m in pkgutil.walk_packages(texlib.__path__, "texlib.")
+        if m.name not in ("texlib.filters", "texlib.resample")  # re-exports only
+    ]
+)
 
 
 @pytest.mark.parametrize("name", MODULES)

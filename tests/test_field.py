@@ -12,7 +12,7 @@ from numpy.testing import assert_allclose, assert_array_equal
 from reference import noise as ref
 
 import texlib as tl
-from texlib import _kernels
+from texlib._runtime import programs as _kernels
 
 ATOL_F32 = 2e-6  # float32 arithmetic on values of order 1 vs float64
 
@@ -392,7 +392,7 @@ def test_fast_mode_keeps_huge_coordinates_exact():
 def test_fused_rows_give_the_bits_of_single_rows(monkeypatch):
     # On CPU devices a fractal of a lattice noise evaluates grid_rows rows in one octave
     # loop (codegen._fuses_rows); every row must come out as it does alone
-    from texlib import codegen
+    from texlib.graph import codegen
 
     x, y = tl.coords()
     fields = [

@@ -13,7 +13,10 @@ from reference import filters as ref
 
 import texlib as tl
 from texlib import filters
-from texlib._kernels import build_count, kernels_dir
+from texlib._runtime.context import runtime
+from texlib._runtime.programs import build_count, kernels_dir
+from texlib.image import filters as image_filters
+from texlib.image import sources
 
 # float32 kernels vs scipy in float64, for values in [0, 1] (the measured maxima over the
 # cases below: gaussian 7e-7, box 1.1e-7, sobel 2.5e-7, magnitude 3.5e-7, laplace 3.1e-7;
@@ -253,13 +256,13 @@ def test_sigma_point_one_is_the_identity():
 
 
 def test_direct_fallback_equals_the_tiled_kernel():
-    queue = tl._device.get_queue(None)
+    rt = runtime()
     img = _img((37, 70), seed=10)
-    src = filters._source(queue, img, None, None, ((-6, 6), (-6, 6)), filters.Border.CONSTANT, 0.0)
+    src = sources.source_of(rt, img, None, None, ((-6, 6), (-6, 6)), filters.Border.CONSTANT, 0.0)
     w, r = filters.gaussian_weights(1.5)
     for mode in filters.Border:
-        tiled = filters._correlate(queue, src, w, r, w, r, mode, CVAL)
-        direct = filters._correlate(queue, src, w, r, w, r, mode, CVAL, force_direct=True)
+        tiled = image_filters._correlate(rt, src, w, r, w, r, mode, CVAL)
+        direct = image_filters._correlate(rt, src, w, r, w, r, mode, CVAL, force_direct=True)
         assert_allclose(direct, tiled, rtol=0, atol=1e-6)
 
 

@@ -11,7 +11,10 @@ import pyopencl as cl
 import pytest
 
 import texlib as tl
-from texlib import _device, _kernels
+from texlib._runtime import device as _device
+from texlib._runtime import programs as _kernels
+from texlib._runtime.context import runtime
+from texlib._runtime.device import simulate_device
 from texlib.errors import DeviceError, KernelBuildError
 
 
@@ -40,7 +43,7 @@ def test_build_error_carries_origin_options_device_and_log():
         _kernels.build_program(ctx, bad, ("-cl-mad-enable",), origin="raster/broken.cl")
     err = info.value
     assert err.origin == "raster/broken.cl"
-    assert err.options == ("-cl-mad-enable",)
+    assert err.options == (*_kernels.BUILD_OPTIONS, "-cl-mad-enable")
     assert err.device == ctx.devices[0].name.strip()
     assert "undefined_name" in err.log
     assert os.path.exists(err.source_path)
@@ -54,32 +57,43 @@ def test_build_error_carries_origin_options_device_and_log():
 def test_programs_are_memoised_per_context():
     ctx = _device.default_context()
     src = "__kernel void ok(__global float *out) { out[0] = 1.0f; }"
-    first = _kernels.build_program(ctx, src)
+    types = {}
+    first = runtime(ctx).program(src, (), origin="<test>", scalar_types=types)
     count = _kernels.build_count()
-    assert _kernels.build_program(ctx, src) is first
+    assert runtime(ctx).program(src, (), origin="<test>", scalar_types=types) is first
     assert _kernels.build_count() == count
     other = cl.Context(ctx.devices)
-    assert _kernels.build_program(other, src) is not first
+    assert runtime(other).program(src, (), origin="<test>", scalar_types=types) is not first
+    assert _kernels.build_count() == count + 1
 
 
-def test_launch_declares_scalar_types_and_still_takes_python_numbers():
-    ctx = _device.default_context()
-    queue = cl.CommandQueue(ctx)
+def test_kernel_arguments_are_bound_by_name_with_their_declared_types():
+    rt = runtime()
     src = "__kernel void axpb(__global float *o, const float a, const int b) {o[0] = a + b;}"
-    kernel = cl.Kernel(_kernels.build_program(ctx, src), "axpb")
+    kernel = rt.program(src, (), origin="<test>", scalar_types={})["axpb"]
+    assert [(p.name, p.kind) for p in kernel.params] == [
+        ("o", "buffer"),
+        ("a", "scalar"),
+        ("b", "scalar"),
+    ]
     out = np.zeros(1, np.float32)
-    buf = cl.Buffer(ctx, cl.mem_flags.WRITE_ONLY, out.nbytes)
+    buf = cl.Buffer(rt.context, cl.mem_flags.WRITE_ONLY, out.nbytes)
 
-    def run(*scalars):
-        _kernels.launch(queue, kernel, (1,), buf, *scalars)
-        cl.enqueue_copy(queue, out, buf)
+    def run(**scalars):
+        kernel.launch(rt.queue, (1,), o=buf, **scalars)
+        cl.enqueue_copy(rt.queue, out, buf)
         return float(out[0])
 
-    assert run(np.float32(1.5), np.int32(2)) == 3.5
-    assert kernel._tl_signature == (None, np.dtype(np.float32), np.dtype(np.int32))
-    assert run(np.float32(-1.0), np.int32(7)) == 6.0
-    assert run(0.25, 3) == 3.25  # plain numbers: packed by the declared types
-    assert run(np.float32(2.0), np.int32(-4)) == -2.0
+    assert run(a=np.float32(1.5), b=np.int32(2)) == 3.5
+    assert run(b=7, a=-1.0) == 6.0  # plain numbers, any order: converted by the declared types
+    with pytest.raises(TypeError, match="missing b"):
+        run(a=1.0)
+    with pytest.raises(TypeError, match="unknown c"):
+        run(a=1.0, b=2, c=3)
+    with pytest.raises(TypeError, match="o must be a buffer"):
+        kernel.launch(rt.queue, (1,), o=out, a=1.0, b=2)
+    with pytest.raises(ValueError, match="b="):
+        run(a=1.0, b=2**40)
 
 
 def test_render_on_an_explicit_context_and_queue():
@@ -99,7 +113,7 @@ def _run(code, **env):
 
 
 def test_texlib_device_selects_by_index_and_name():
-    code = "import texlib._device as d; print(d.default_context().devices[0].name)"
+    code = "import texlib._runtime.device as d; print(d.default_context().devices[0].name)"
     name = _device.default_context().devices[0].name
     assert _run(code, TEXLIB_DEVICE="0:0").stdout.strip() == name
     assert _run(code, TEXLIB_DEVICE="pthread").stdout.strip() == name
@@ -128,40 +142,36 @@ def test_no_platform_is_a_device_error(monkeypatch):
 
 
 def test_device_facts_of_the_default_device():
-    facts = _device.context_facts(_device.default_context())
+    facts = runtime().facts
     assert facts.vector_width in (1, 2, 4, 8, 16)
     assert isinstance(facts.fp64, bool)
     assert facts.name
 
 
-def test_float_coordinate_fallback_without_fp64(monkeypatch):
+def test_float_coordinate_fallback_without_fp64():
     # a device without fp64 carries coordinates in float: still correct near the origin
     from reference import noise as ref
 
-    facts = _device.context_facts(_device.default_context())
-    monkeypatch.setattr(
-        _device, "context_facts", lambda ctx: facts.__class__(**{**facts.__dict__, "fp64": False})
-    )
-    import texlib.field as field_module
-
-    monkeypatch.setattr(field_module, "context_facts", _device.context_facts)
-    got = tl.fbm(tl.perlin(scale=8, seed=3), octaves=4).render((32, 32))
-    want = ref.render_fractal(
-        "fbm", "perlin", (32, 32), scale=8.0, seed=3, octaves=4, lacunarity=2.0, gain=0.5
-    )
-    assert abs(got - want).max() < 2e-5
-    # positions beyond the split limit clamp to the same cells as with double coordinates
-    xs = np.array([2.0**51, -(2.0**51), 2.0**70, -(2.0**70), np.inf, -np.inf])
-    ys = np.full_like(xs, 3.0)
-    white = tl.white_noise(scale=1, seed=2)
-    np.testing.assert_array_equal(white.sample(xs, ys), ref.white2(xs, ys, 2).astype(np.float32))
-    assert "#define TL_COORD_DOUBLE 0" in tl.show_source(tl.perlin())
-    with pytest.raises(ValueError, match="fp64"):
-        tl.perlin().render((4, 4), precision="float64")
+    with simulate_device(fp64=False):
+        got = tl.fbm(tl.perlin(scale=8, seed=3), octaves=4).render((32, 32))
+        want = ref.render_fractal(
+            "fbm", "perlin", (32, 32), scale=8.0, seed=3, octaves=4, lacunarity=2.0, gain=0.5
+        )
+        assert abs(got - want).max() < 2e-5
+        # positions beyond the split limit clamp to the same cells as with double coordinates
+        xs = np.array([2.0**51, -(2.0**51), 2.0**70, -(2.0**70), np.inf, -np.inf])
+        ys = np.full_like(xs, 3.0)
+        white = tl.white_noise(scale=1, seed=2)
+        np.testing.assert_array_equal(
+            white.sample(xs, ys), ref.white2(xs, ys, 2).astype(np.float32)
+        )
+        assert "#define TL_COORD_DOUBLE 0" in tl.show_source(tl.perlin())
+        with pytest.raises(ValueError, match="fp64"):
+            tl.perlin().render((4, 4), precision="float64")
 
 
 def test_pyopencl_ctx_is_honoured_first():
-    code = "import texlib._device as d; print(d.default_context().devices[0].name)"
+    code = "import texlib._runtime.device as d; print(d.default_context().devices[0].name)"
     name = _device.default_context().devices[0].name
     out = _run(code, PYOPENCL_CTX="0:0", TEXLIB_DEVICE="no-such-device")
     assert out.stdout.strip() == name, out.stderr
@@ -173,39 +183,31 @@ def test_pyopencl_ctx_is_honoured_first():
     assert "DeviceError" in bad.stdout and "PYOPENCL_CTX" in bad.stdout
 
 
-@pytest.mark.parametrize("width", [1, 4, 8])
-def test_gpu_style_code_paths(monkeypatch, width):
-    # what a GPU gets: scalar or narrow vectors, no zero-copy outputs, driver-chosen groups
-    from reference import noise as ref
+#: What a GPU gets besides narrow vectors: no zero-copy outputs, groups the driver chooses.
+GPU_LAYOUT = {"host_unified_memory": False, "grid_local_size": None, "points_local_size": None}
 
-    import texlib._buffers as buffers
-    import texlib.field as field_module
+
+@pytest.mark.parametrize("width", [1, 4, 8])
+def test_gpu_style_code_paths(width):
+    from reference import noise as ref
 
     shape = (19, 37)  # odd sizes exercise the tails
     rgb = tl.stack(tl.voronoi(scale=5, output="cell_value"), tl.value_noise(scale=4), 0.5)
     rgb_want = rgb.render(shape)
-    facts = _device.context_facts(_device.default_context())
-    forced = facts.__class__(
-        **{
-            **facts.__dict__,
-            "vector_width": width,
-            "vector_width_double": min(width, 4),
-            "host_unified_memory": False,
-            "grid_local_size": None,
-            "points_local_size": None,
-        }
-    )
-    monkeypatch.setattr(field_module, "context_facts", lambda ctx: forced)
-    monkeypatch.setattr(buffers, "context_facts", lambda ctx: forced)
-    got = tl.fbm(tl.perlin(scale=6, seed=2), octaves=3).render(shape)
-    want = ref.render_fractal(
-        "fbm", "perlin", shape, scale=6.0, seed=2, octaves=3, lacunarity=2.0, gain=0.5
-    )
-    assert abs(got - want).max() < 1e-6
-    assert abs(rgb.render(shape) - rgb_want).max() < 1e-6  # the same as the PoCL layout
-    xs = np.linspace(-3, 3, 29)
-    assert (
-        abs(tl.perlin(scale=2, seed=4).sample(xs, xs) - ref.perlin2(2 * xs, 2 * xs, 4)).max() < 1e-6
-    )
-    f64 = tl.perlin(scale=6, seed=2).render(shape, precision="float64", dtype=np.float64)
-    assert abs(f64 - ref.render_perlin(shape, scale=6.0, seed=2)).max() < 1e-12
+    with simulate_device(vector_width=width, vector_width_double=min(width, 4), **GPU_LAYOUT):
+        got = tl.fbm(tl.perlin(scale=6, seed=2), octaves=3).render(shape)
+        want = ref.render_fractal(
+            "fbm", "perlin", shape, scale=6.0, seed=2, octaves=3, lacunarity=2.0, gain=0.5
+        )
+        assert abs(got - want).max() < 1e-6
+        assert abs(rgb.render(shape) - rgb_want).max() < 1e-6  # the same as the PoCL layout
+        xs = np.linspace(-3, 3, 29)
+        perlin = tl.perlin(scale=2, seed=4)
+        assert abs(perlin.sample(xs, xs) - ref.perlin2(2 * xs, 2 * xs, 4)).max() < 1e-6
+        f64 = tl.perlin(scale=6, seed=2).render(shape, precision="float64", dtype=np.float64)
+        assert abs(f64 - ref.render_perlin(shape, scale=6.0, seed=2)).max() < 1e-12
+
+
+def test_simulated_devices_refuse_unknown_facts():
+    with pytest.raises(TypeError, match="warp_size"), simulate_device(warp_size=32):
+        pass

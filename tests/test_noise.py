@@ -8,6 +8,7 @@ from numpy.testing import assert_allclose, assert_array_equal
 from reference import noise as ref
 
 import texlib as tl
+from texlib._runtime.device import simulate_device
 
 # float32 kernels vs the float64 reference. The measured maxima (tests/reference/
 # measure_errors.py: 5 seeds x 5 scales x 4 regions, origin and near 1e9) are in the
@@ -508,14 +509,10 @@ def test_one_cell_vectors_give_the_per_lane_bits(region, precision):
     [{"vector_width": 8}, {"vector_width": 1, "vector_width_double": 1, "grid_rows": 1}],
     ids=["8 lanes", "1 lane (GPU)"],
 )
-def test_vector_widths_give_the_same_bits(monkeypatch, device):
+def test_vector_widths_give_the_same_bits(device):
     # 16 float lanes on AVX-512 look the gradients up by a permute and tabulate cells (noise/
     # gradient.cl), 8 lanes select them, 1 lane (a GPU's width) takes every axis as uniform:
     # the same arithmetic, so the same bits, for renders and samples
-    import dataclasses
-
-    import texlib.field as field_module
-
     fields = _uniform_axis_fields() + _one_cell_fields()
     region = (-3.7, -2.2, -1.1, 0.4)
     X, Y = _grid_points(region, True)
@@ -523,30 +520,26 @@ def test_vector_widths_give_the_same_bits(monkeypatch, device):
         (field.sample(X.ravel(), Y.ravel()), field.render((64, 64), region=region))
         for field in fields
     ]
-    real_facts = field_module.context_facts
-    monkeypatch.setattr(
-        field_module, "context_facts", lambda ctx: dataclasses.replace(real_facts(ctx), **device)
-    )
-    for field, (samples, image) in zip(fields, want, strict=True):
-        assert f"#define TL_W {device['vector_width']}\n" in tl.show_source(field)
-        assert_array_equal(field.sample(X.ravel(), Y.ravel()), samples, err_msg=field.describe())
-        assert_array_equal(field.render((64, 64), region=region), image, err_msg=field.describe())
+    with simulate_device(**device):
+        for field, (samples, image) in zip(fields, want, strict=True):
+            assert f"#define TL_W {device['vector_width']}\n" in tl.show_source(field)
+            samples_now = field.sample(X.ravel(), Y.ravel())
+            assert_array_equal(samples_now, samples, err_msg=field.describe())
+            image_now = field.render((64, 64), region=region)
+            assert_array_equal(image_now, image, err_msg=field.describe())
 
 
 @pytest.mark.parametrize(
     "device", [{"fp64": False}, {"vector_width": 8}, {"vector_width": 4, "fp64": False}]
 )
-def test_uniform_axes_on_other_devices(monkeypatch, device):
+def test_uniform_axes_on_other_devices(device):
     # devices without fp64 split float coordinates, and narrower vectors reduce the lanes'
     # comparison differently: their scalar twins must agree as well
-    import dataclasses
+    with simulate_device(**device):
+        _check_uniform_axes(device)
 
-    import texlib.field as field_module
 
-    real_facts = field_module.context_facts
-    monkeypatch.setattr(
-        field_module, "context_facts", lambda ctx: dataclasses.replace(real_facts(ctx), **device)
-    )
+def _check_uniform_axes(device):
     for field in _uniform_axis_fields():
         source = tl.show_source(field)
         if "vector_width" in device:

@@ -74,7 +74,7 @@ def test_wheel_installs_into_a_fresh_venv_and_renders(tmp_path):
         "import texlib, numpy as np; from pathlib import Path\n"
         "p = Path(texlib.__file__).resolve()\n"
         "assert 'site-packages' in str(p) or 'env' in str(p), p\n"
-        "from texlib._kernels import kernels_dir; print(kernels_dir())\n"
+        "from texlib._runtime.programs import kernels_dir; print(kernels_dir())\n"
         "img = texlib.marble(seed=7).render((64, 64))\n"
         "assert img.shape == (64, 64) and 0 <= img.min() and img.max() <= 1\n"
         "from texlib.gallery import gallery_dir; print(gallery_dir())\n"

@@ -9,6 +9,7 @@ from reference import raster as ref
 from skimage.draw import polygon as sk_polygon
 from skimage.segmentation import flood_fill
 
+from texlib._runtime.device import simulate_device
 from texlib.raster import fill_polygon, fill_triangles, seed_fill
 
 # Coverage (float32) against the float64 exact-area reference: the measured maximum over the
@@ -762,11 +763,13 @@ def test_seed_fill_accepts_views_lists_and_tolerance_none():
     assert_array_equal(seed_fill(img, (0, 0), 3.0, tolerance=None), want)
 
 
-def test_float32_geometry_fallback(monkeypatch):
+def test_float32_geometry_fallback():
     # devices without fp64 get float geometry; run that path here too
-    import texlib.raster as raster
+    with simulate_device(fp64=False):
+        _check_float32_geometry()
 
-    monkeypatch.setattr(raster, "_FORCE_FLOAT32", True)
+
+def _check_float32_geometry():
     shape = (40, 40)
     p = np.array([(1.3, 2.2), (30.6, 5.2), (20.6, 38.7), (3.3, 30.7)])
     assert_array_equal(fill_polygon(shape, p).astype(bool), ref.polygon_mask(shape, [p]))

@@ -13,8 +13,9 @@ from reference import filters as ref
 
 import texlib as tl
 from texlib import filters, resample
-from texlib._device import get_queue
-from texlib._kernels import build_program, inline_includes
+from texlib._runtime.context import runtime
+from texlib._runtime.device import simulate_device
+from texlib._runtime.programs import build_program, inline_includes
 
 # float32 kernels vs float64 formulas for values in [0, 1] (measured maxima: resize vs the
 # float64 formula 1.2e-7, area 1.2e-7, lookup 3e-8).
@@ -176,12 +177,9 @@ def test_resize_exact_2x_fast_path_equals_the_formula_and_cv2():
 
 
 @pytest.mark.parametrize("width", [1, 4, 8])
-def test_gpu_style_resize_code_paths(monkeypatch, width):
+def test_gpu_style_resize_code_paths(width):
     """What a GPU gets (narrow vectors, driver-chosen groups, a work-item per vector, no
     zero-copy outputs, no AVX-512 permutes) gives the same values as the PoCL layout."""
-    import texlib._buffers as buffers
-    from texlib import _device
-
     img = _img((70, 134), seed=19)
     calls = [  # each returns a list of arrays
         lambda: [resample.resize_bilinear(img, (35, 67))],  # exact 2x
@@ -190,21 +188,11 @@ def test_gpu_style_resize_code_paths(monkeypatch, width):
         lambda: resample.mipmaps(img),
     ]
     wants = [call() for call in calls]
-    facts = _device.context_facts(_device.default_context())
-    forced = facts.__class__(
-        **{
-            **facts.__dict__,
-            "vector_width": width,
-            "host_unified_memory": False,
-            "grid_local_size": None,
-            "points_local_size": None,
-        }
-    )
-    for module in (resample, filters, buffers):
-        monkeypatch.setattr(module, "context_facts", lambda ctx: forced)
-    for call, want in zip(calls, wants, strict=True):
-        for got, expected in zip(call(), want, strict=True):
-            assert_array_equal(got, expected)
+    gpu = {"host_unified_memory": False, "grid_local_size": None, "points_local_size": None}
+    with simulate_device(vector_width=width, **gpu):
+        for call, want in zip(calls, wants, strict=True):
+            for got, expected in zip(call(), want, strict=True):
+                assert_array_equal(got, expected)
 
 
 # ---- mipmaps -----------------------------------------------------------------------------------
@@ -303,7 +291,7 @@ def test_sample_bilinear_channels_broadcasting_huge_and_nan():
 
 def test_bilinear_device_function_is_reusable_from_a_vector_program():
     """tl_bilinear_v from another program (as the texture field node will call it)."""
-    queue = get_queue(None)
+    queue = runtime().queue
     source = inline_includes(
         """
         #define TL_W 4
@@ -323,7 +311,7 @@ def test_bilinear_device_function_is_reusable_from_a_vector_program():
         """,
         "<test>",
     )
-    program = build_program(queue.context, source, origin="<test>")
+    (kernel,) = build_program(queue.context, source, origin="<test>")
     img = _img((7, 9), seed=13)
     rng = np.random.default_rng(14)
     u, v = rng.uniform(-2, 2, 64), rng.uniform(-2, 2, 64)
@@ -333,8 +321,8 @@ def test_bilinear_device_function_is_reusable_from_a_vector_program():
         cl.Buffer(queue.context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=a) for a in (img, u, v)
     ]
     out_buf = cl.Buffer(queue.context, mf.WRITE_ONLY, out.nbytes)
-    assert [k.function_name for k in program.all_kernels()] == ["probe"]
-    cl.Kernel(program, "probe")(queue, (16,), None, out_buf, *bufs)
+    assert kernel.function_name == "probe"
+    kernel(queue, (16,), None, out_buf, *bufs)
     cl.enqueue_copy(queue, out, out_buf)
     assert_allclose(out, ref.bilinear(img, u, v, "wrap"), rtol=0, atol=ATOL)
 

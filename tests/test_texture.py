@@ -8,7 +8,7 @@ from numpy.testing import assert_allclose, assert_array_equal
 from scipy import ndimage
 
 import texlib as tl
-from texlib.texture import texture
+from texlib.generators.texture import texture
 
 ATOL = 2e-6  # float32 bilinear blend of values in [0, 1]
 SCIPY_MODE = {
@@ -86,7 +86,7 @@ def test_integer_images_are_scaled_and_fields_compose():
 
 
 def test_a_new_image_of_the_same_shape_does_not_rebuild():
-    from texlib import _kernels
+    from texlib._runtime import programs as _kernels
 
     a = np.zeros((8, 8), np.float32)
     texture(a).render((4, 4))

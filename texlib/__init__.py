@@ -14,8 +14,21 @@ device installed from PyPI) or any other OpenCL device.
 from __future__ import annotations
 
 from . import filters, io, raster, resample
-from .errors import DeviceError, KernelBuildError, TexlibError
-from .field import (
+from ._runtime.context import clear_caches
+from .errors import DeviceError, GraphError, KernelBuildError, TexlibError
+from .generators import (
+    bands,
+    fbm,
+    marble,
+    perlin,
+    ridged,
+    texture,
+    turbulence,
+    value_noise,
+    voronoi,
+    white_noise,
+)
+from .graph import (
     Field,
     abs,
     clamp,
@@ -35,13 +48,20 @@ from .field import (
     stack,
     tan,
 )
-from .filters import Border, box, gaussian, laplacian, median, sharpen, sobel
-from .noise import fbm, perlin, ridged, turbulence, value_noise, white_noise
-from .patterns import bands, marble
+from .image import (
+    Border,
+    box,
+    gaussian,
+    laplacian,
+    median,
+    mipmaps,
+    planar_uv,
+    resize_bilinear,
+    sample_bilinear,
+    sharpen,
+    sobel,
+)
 from .raster import fill_polygon, fill_triangles, seed_fill
-from .resample import mipmaps, planar_uv, resize_bilinear, sample_bilinear
-from .texture import texture
-from .voronoi import voronoi
 
 __version__ = "0.1.0"
 
@@ -49,12 +69,14 @@ __all__ = [
     "Border",
     "DeviceError",
     "Field",
+    "GraphError",
     "KernelBuildError",
     "TexlibError",
     "abs",
     "bands",
     "box",
     "clamp",
+    "clear_caches",
     "coords",
     "cos",
     "exp",

@@ -40,10 +40,11 @@ def _pocl_cache_dir():
 
 def cmd_info(_args):
     """Print the device texlib uses and what it can do."""
-    from ._device import context_facts, default_context, list_devices
-    from ._kernels import kernels_dir
+    from ._runtime.context import runtime
+    from ._runtime.device import list_devices
+    from ._runtime.programs import kernels_dir
 
-    facts = context_facts(default_context())
+    facts = runtime().facts
     print(f"platform        {facts.platform}")
     print(f"device          {facts.name}")
     print(f"OpenCL version  {facts.version}")

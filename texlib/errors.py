@@ -43,3 +43,8 @@ class KernelBuildError(TexlibError):
             f"OpenCL build of {origin} failed on {device!r} with options "
             f"{' '.join(self.options) or '(none)'}:\n{log}{saved}"
         )
+
+
+class GraphError(TexlibError):
+    """A field node broke the node protocol: what it packs differs from what it declares in
+    ``arity()``, or its generated code uses another node's kernel arguments."""

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from importlib.resources import files
 from pathlib import Path
 
-from .field import Field
+from .graph.field import Field
 from .io import write_image
 
 __all__ = ["Panel", "build_gallery", "gallery_dir", "load_field", "panels"]

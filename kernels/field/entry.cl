@@ -1,17 +1,17 @@
 // field/entry.cl -- the two entry points of every generated field program.
 //
-// texlib/codegen.py writes, before including this file, the function
-//   void tl_field(const coordv *xs, const coordv *ys, __global const coord_t *P,
-//                 __global const uint *U, realv *out TL_EXTRA_PARAMS)
+// texlib/graph/codegen.py writes, before including this file, the function
+//   void tl_field(const coordv *xs, const coordv *ys, realv *out, TL_GRAPH_PARAMS)
 // that evaluates the fused graph at TL_FIELD_ROWS vectors of TL_W sample points (xs[i],
 // ys[i]) into out[i * TL_CHANNELS + k], and defines TL_CHANNELS, TL_FIELD_ROWS,
 // TL_FOR_FIELD_ROWS(F) (F(0) ... F(TL_FIELD_ROWS - 1)), TL_UNROLL_GRID_ROWS and tl_out_t
-// (float or double, also named by the macro TL_OUT_T). P holds the graph's numbers (scales,
-// gains, constants), U its integers (seeds, octave counts): they are arguments, so a new value
+// (float or double, also named by the macro TL_OUT_T). TL_GRAPH_PARAMS declares the graph's
+// arguments (TL_GRAPH_ARGS names them): P holds its numbers (scales, gains, constants), U its
+// integers (seeds, octave counts), B0, B1, ... its images; they are arguments, so a new value
 // never needs a rebuild.
 //
 // field_grid: one work-item per TL_W consecutive pixels of TL_GRID_ROWS rows (row-major
-//   output, interleaved channels). Pixel centres follow texlib/_grid.py:
+//   output, interleaved channels). Pixel centres follow texlib/graph/grid.py:
 //   x = x0 + (gx + c + 0.5) dx, y = y0 + (gy + r + 0.5) dy, the integer offsets exact.
 // field_points: one work-item per TL_W * TL_FIELD_ROWS points of the coordinate arrays
 //   (length padded to a multiple of that by the host).
@@ -51,8 +51,7 @@ inline void _tl_store(__global tl_out_t *out, long first, int valid, realv *v)
 
 __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
                          const long gx, const long gy, const coord_t x0, const coord_t y0,
-                         const coord_t dx, const coord_t dy, __global const coord_t *P,
-                         __global const uint *U TL_EXTRA_PARAMS)
+                         const coord_t dx, const coord_t dy, TL_GRAPH_PARAMS)
 {
     const int r0 = get_global_id(1) * TL_GRID_ROWS;
     const int c0 = get_global_id(0) * TL_W;
@@ -76,7 +75,7 @@ __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
     for (int g = 0; g < TL_GRID_ROWS; g += TL_FIELD_ROWS) {
         const coordv xs[TL_FIELD_ROWS] = {TL_FOR_FIELD_ROWS(_TL_X)};
         const coordv ys[TL_FIELD_ROWS] = {TL_FOR_FIELD_ROWS(_TL_Y)};
-        tl_field(xs, ys, P, U, v + g * TL_CHANNELS TL_EXTRA_ARGS);
+        tl_field(xs, ys, v + g * TL_CHANNELS, TL_GRAPH_ARGS);
     }
 #undef _TL_X
 #undef _TL_Y
@@ -85,8 +84,7 @@ __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
 }
 
 __kernel void field_points(__global tl_out_t *out, const int n, __global const coord_t *xs,
-                           __global const coord_t *ys, __global const coord_t *P,
-                           __global const uint *U TL_EXTRA_PARAMS)
+                           __global const coord_t *ys, TL_GRAPH_PARAMS)
 {
     const int i0 = get_global_id(0) * TL_W * TL_FIELD_ROWS;
     if (i0 >= n)
@@ -97,7 +95,7 @@ __kernel void field_points(__global tl_out_t *out, const int n, __global const c
         py[i] = TL_VLOAD(ys + i0 + i * TL_W);
     }
     realv v[TL_FIELD_ROWS * TL_CHANNELS];
-    tl_field(px, py, P, U, v TL_EXTRA_ARGS);
+    tl_field(px, py, v, TL_GRAPH_ARGS);
     for (int i = 0; i < TL_FIELD_ROWS; ++i)
         _tl_store(out, i0 + i * TL_W, TL_W, v + i * TL_CHANNELS);
 }

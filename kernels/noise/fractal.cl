@@ -1,23 +1,36 @@
-// noise/fractal.cl -- per-octave seeds and offsets of the fractal sums (digest section 3:
-// "Multi-octave Perlin", "Inflected", "Ridged"). Definition: docs/noise_spec.md section 7.
+// noise/fractal.cl -- fractal sums of a base noise: the octave loop's state and each sum's
+// step (the lecture notes' multi-octave, inflected and ridged panels, docs/lectures.md
+// "Noise"; exact definition in docs/noise_spec.md section 7; the ridged weighting is
+// Musgrave's ridged multifractal, "Texturing and Modeling: A Procedural Approach", ch. 16).
 //
-// The octave loop itself is emitted by texlib/codegen.py around the base generator's device
-// function (the loop bound is a kernel argument, so changing octaves never rebuilds):
-//   n_k = base(p * freq_k + o_k; seed_k, P_k),   freq, amp, P multiplied per octave
-//   fbm = sum amp_k n_k / sum amp_k;  turbulence = sum amp_k |n_k| / sum amp_k;
-//   ridged: s_k = 1 - |n_k|, r_0 = s_0, r_k = s_k clamp(2 r_{k-1}, 0, 1), sum amp_k r_k / sum amp_k
+//   n_k = base(p * freq_k + o_k; seed_k, period_k),  freq_k = lacunarity^k, amp_k = gain^k
+//   fbm        = sum amp_k n_k / sum amp_k
+//   turbulence = sum amp_k |n_k| / sum amp_k
+//   ridged:      s_k = 1 - |n_k|, r_0 = s_0, r_k = s_k clamp(2 r_{k-1}, 0, 1),
+//                sum amp_k r_k / sum amp_k
 // Octave 0 uses the base's own seed and no offset, so octaves = 1 is the base itself. Later
 // octaves get a decorrelated seed and a fractional lattice offset: without the offset every
 // octave of a gradient noise is 0 at the same integer points (e.g. the origin).
+//
+// texlib/generators/fractal.py glues these around the base noise's call, once per fused row:
+//   tl_octave_t o = tl_octave_first(seed, period);
+//   realv acc = 0, prev = 1;
+//   for (; o.k < octaves; tl_octave_next(&o, seed, gain, lacunarity, TILED)) {
+//       const realv n = base(p * o.freq + o.ox, ..., o.seed, o.period);
+//       tl_fbm_step(&acc, n, o.amp);   // or turbulence, or ridged (with &prev, o.k)
+//   }
+//   result = acc / o.norm;
+// The octave count is a kernel argument (changing it never rebuilds). TILED is a literal:
+// untiled, the period stays the literal 0 and the noises' tiled branches fold away.
 
 #include "common/hash.cl"
 
-inline uint tl_octave_seed(uint seed, int k)
+TL_INLINE uint tl_octave_seed(uint seed, int k)
 {
     return k == 0 ? seed : tl_hash_mix1(seed ^ ((uint)k * 0x9E3779B9u));
 }
 
-inline void tl_octave_offset(uint octave_seed, int k, coord_t *ox, coord_t *oy, coord_t *oz)
+TL_INLINE void tl_octave_offset(uint octave_seed, int k, coord_t *ox, coord_t *oy, coord_t *oz)
 {
     if (k == 0) {
         *ox = *oy = *oz = (coord_t)0;
@@ -27,4 +40,65 @@ inline void tl_octave_offset(uint octave_seed, int k, coord_t *ox, coord_t *oy, 
     *ox = (coord_t)(q & 0xFFFFu) * (coord_t)0x1p-16;
     *oy = (coord_t)(q >> 16) * (coord_t)0x1p-16;
     *oz = (coord_t)(tl_hash_mix1(q) & 0xFFFFu) * (coord_t)0x1p-16;
+}
+
+// ---- the octave loop ---------------------------------------------------------------------
+
+typedef struct {
+    int k;                // the octave
+    uint seed;            // its seed
+    coord_t freq;         // lacunarity^k
+    coord_t period;       // the tile period at this octave (0: untiled)
+    coord_t ox, oy, oz;   // its lattice offset
+    real_t amp;           // gain^k
+    real_t norm;          // sum of the amplitudes of the octaves before k
+} tl_octave_t;
+
+TL_INLINE tl_octave_t tl_octave_first(uint seed, coord_t period)
+{
+    tl_octave_t o;
+    o.k = 0;
+    o.seed = seed;
+    o.freq = (coord_t)1;
+    o.period = period;
+    o.ox = o.oy = o.oz = (coord_t)0;
+    o.amp = (real_t)1;
+    o.norm = (real_t)0;
+    return o;
+}
+
+// After octave k: its amplitude joins the norm, and octave k + 1's numbers are set.
+TL_INLINE void tl_octave_next(tl_octave_t *o, uint seed, real_t gain, coord_t lacunarity,
+                              const int tiled)
+{
+    o->norm += o->amp;
+    o->amp *= gain;
+    o->freq *= lacunarity;
+    if (tiled)
+        o->period *= lacunarity;
+    o->k += 1;
+    o->seed = tl_octave_seed(seed, o->k);
+    tl_octave_offset(o->seed, o->k, &o->ox, &o->oy, &o->oz);
+}
+
+// ---- the sums' steps ---------------------------------------------------------------------
+
+TL_INLINE void tl_fbm_step(realv *acc, realv n, real_t amp)
+{
+    *acc += amp * n;
+}
+
+TL_INLINE void tl_turbulence_step(realv *acc, realv n, real_t amp)
+{
+    *acc += amp * TL_FABS(n);
+}
+
+// Each octave damped where the previous one is low: fine ridges only on coarse ones.
+TL_INLINE void tl_ridged_step(realv *acc, realv *prev, realv n, real_t amp, int k)
+{
+    realv s = (real_t)1 - TL_FABS(n);
+    if (k > 0)
+        s *= TL_FMIN(TL_FMAX((real_t)2 * *prev, (realv)0), (realv)((real_t)1));
+    *prev = s;
+    *acc += amp * s;
 }

@@ -5,14 +5,16 @@ Each is an ordinary field expression (see its ``describe()``), so it fuses with 
 
 from __future__ import annotations
 
-from ._validate import check_int, check_real
-from .field import coords, sin
+from .._runtime.validate import check_real
+from ..graph.field import Field
+from ..graph.ops import coords, sin
+from .lattice import check_seed
 from .noise import perlin
 
 __all__ = ["bands", "marble"]
 
 
-def bands(*, frequency=50.0):
+def bands(*, frequency: float = 50.0) -> Field:
     """Sine bands across x: ``(1 + sin(frequency * x)) / 2``, in [0, 1].
 
     Parameters
@@ -32,7 +34,7 @@ def bands(*, frequency=50.0):
     return (1 + sin(frequency * x)) / 2
 
 
-def marble(*, frequency=50.0, scale=5.0, seed=0):
+def marble(*, frequency: float = 50.0, scale: float = 5.0, seed: int = 0) -> Field:
     """Marble: ``(1 + sin(frequency * ((x + noise(scale x, scale y)) / 2))) / 2``, in [0, 1].
 
     The digest's formula (section 3) with ``noise = perlin(scale=scale, seed=seed)``: bands
@@ -54,6 +56,6 @@ def marble(*, frequency=50.0, scale=5.0, seed=0):
     (32, 32)
     """
     frequency = check_real("frequency", frequency)
-    seed = check_int("seed", seed, low=0, high=2**32 - 1)
+    seed = check_seed(seed)
     x, _ = coords()
     return (1 + sin(frequency * ((x + perlin(scale=scale, seed=seed)) / 2))) / 2

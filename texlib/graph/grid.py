@@ -4,7 +4,7 @@ Pixel ``(r, c)`` of a ``(rows, cols)`` render over ``region = (x0, y0, x1, y1)``
 
     x = x0 + (c + 0.5) * ((x1 - x0) / cols),   y = y0 + (r + 0.5) * ((y1 - y0) / rows)
 
-(docs/noise_spec.md section 1). Exact regions (DESIGN decision 4) need a tile and the whole
+(docs/noise_spec.md section 1). Exact regions need a tile and the whole
 render to compute *the same float64 numbers* for shared pixels, but ``0.3 + (c + 0.5) * 0.002``
 and ``(c + 150.5) * 0.002`` differ in the last bit. So when the pitch is a simple fraction and
 ``x0`` lies on the pitch grid (within 1e-6 of a pixel), the axis is put in the canonical form
@@ -19,7 +19,7 @@ import math
 from dataclasses import dataclass
 from fractions import Fraction
 
-from ._validate import check_real
+from .._runtime.validate import check_real
 
 __all__ = ["AxisGrid", "axis_grid", "check_region"]
 

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
-from . import codegen
-from ._validate import check_real
-from .field import Field, as_field, coords
-from .filters import border_mode
+from .._runtime.validate import check_real
+from ..graph.codegen import Emitter, Val
+from ..graph.field import Arity, Field, Packed, Refs
+from ..graph.ops import as_field, coords
+from ..image.border import Border, border_mode
 
 __all__ = ["texture"]
 
@@ -16,43 +19,48 @@ class Texture(Field):
     """Bilinear lookup of an image at texture coordinates (``kernels/field/texture.cl``)."""
 
     includes = ("field/texture.cl",)
-    n_reals = 1  # cval
-    n_uints = 0
-    n_buffers = 1
 
-    def __init__(self, image, mode, cval, at):
+    def __init__(
+        self, image: np.ndarray, mode: Border, cval: float, at: tuple[Field, Field]
+    ) -> None:
         self.image = image
         self.mode, self.cval = mode, cval
         self.inputs = at
         self.channels = image.shape[2]
 
-    def key(self):
+    def key(self) -> tuple:
         # the image's shape is compiled in (its sizes index the taps); its values are not
         return ("texture", self.image.shape, int(self.mode))
 
-    def params(self):
-        return (self.cval,), ()
+    def arity(self) -> Arity:
+        return Arity(reals=1, buffers=1)  # cval, the image
 
-    def buffers(self):
-        return (self.image,)
+    def pack(self) -> Packed:
+        return Packed(reals=(self.cval,), buffers=(self.image,))
 
-    def emit(self, em, args, reals, uints):
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
         rows, cols, channels = self.image.shape
-        u, v = (em.as_coord(a.kind, a.exprs[0]) for a in args)
+        u, v = (em.as_coord(a.kind, a.exprs[0]) for a in inputs)
         out = em.fresh()
         em.line(f"realv {out}[{channels}];")
         em.line(
-            f"tl_texture_bilinear({em.buffers[0]}, {rows}, {cols}, {channels}, "
-            f"{int(self.mode)}, (real_t){reals[0]}, {u}, {v}, {out});"
+            f"tl_texture_bilinear({refs.buffers[0]}, {rows}, {cols}, {channels}, "
+            f"{int(self.mode)}, (real_t){refs.reals[0]}, {u}, {v}, {out});"
         )
-        return codegen.Val("real", tuple(f"{out}[{k}]" for k in range(channels)))
+        return Val("real", tuple(f"{out}[{k}]" for k in range(channels)))
 
-    def describe(self):
+    def describe(self) -> str:
         rows, cols, channels = self.image.shape
         return f"texture({rows}x{cols}x{channels}, mode={self.mode.name.lower()!r})"
 
 
-def texture(image, *, mode="wrap", cval=0.0, at=None):
+def texture(
+    image: np.typing.ArrayLike,
+    *,
+    mode: str | Border = "wrap",
+    cval: float = 0.0,
+    at: tuple | None = None,
+) -> Field:
     """An image as a field: bilinear lookup at texture coordinates (digest section 3).
 
     Pixel ``(r, c)`` of the image sits at texture coordinates ``((c + 0.5) / cols,

@@ -7,11 +7,13 @@ the header of ``kernels/voronoi/cells.cl``), so full jitter costs no artefacts.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from enum import IntEnum
 
-from . import codegen
-from ._validate import check_choice, check_real
-from .noise import Generator, _check_at, _check_common
+from .._runtime.validate import check_choice, check_real
+from ..graph.codegen import Emitter, Val
+from ..graph.field import Field, Refs, RowFusion
+from .lattice import Generator, check_at, check_lattice
 
 __all__ = ["VoronoiMetric", "VoronoiOutput", "voronoi"]
 
@@ -48,10 +50,21 @@ _EDGE_MAX_EXPONENT = 32.0
 class Voronoi(Generator):
     """A Voronoi generator node (2D)."""
 
-    row_fusion = "avoid"  # fused rows gain fbm of it 7%, for a search per row (_fuses_rows)
-    has_loop = True  # its cell searches (codegen._unrolls_rows)
+    row_fusion = RowFusion.AVOID  # a copy of the search per row costs more than it gains
+    has_loop = True  # its cell searches
 
-    def __init__(self, at, scale, seed, tileable, jitter, metric, exponent, output, smoothness):
+    def __init__(
+        self,
+        at: tuple[Field, ...],
+        scale: float,
+        seed: int,
+        tileable: bool,
+        jitter: float,
+        metric: VoronoiMetric,
+        exponent: float,
+        output: VoronoiOutput,
+        smoothness: float,
+    ) -> None:
         super().__init__(
             "voronoi",
             "tl_voronoi2",
@@ -65,10 +78,10 @@ class Voronoi(Generator):
         self.metric, self.output = metric, output
         self.channels = 2 if output == VoronoiOutput.POSITION else 1
 
-    def key(self):
+    def key(self) -> tuple:
         return ("voronoi", self.tileable, int(self.metric), int(self.output))
 
-    def call(self, positions, seed, period, extra):
+    def call(self, positions: Sequence[str], seed: str, period: str, extra: Sequence[str]) -> str:
         jitter, exponent, smoothness = extra
         return (
             f"tl_voronoi2({', '.join(positions)}, {seed}, {period}, (real_t){jitter}, "
@@ -76,16 +89,16 @@ class Voronoi(Generator):
             f"{int(self.output)})"
         )
 
-    def emit(self, em, args, reals, uints):
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
         if self.output != VoronoiOutput.POSITION:
-            return super().emit(em, args, reals, uints)
-        scale, jitter, exponent, _ = reals
-        px, py = self.lattice_positions(em, args, scale)
+            return super().emit(em, inputs, refs)
+        scale, jitter, exponent, _ = refs.reals
+        px, py = self.lattice_positions(em, inputs, scale)
         period = scale if self.tileable else "(coord_t)0"
         sx, sy = em.fresh(), em.fresh()
         em.line(f"coordv {sx}, {sy};")
         em.line(
-            f"tl_voronoi2_position({px}, {py}, {uints[0]}, {period}, (real_t){jitter}, "
+            f"tl_voronoi2_position({px}, {py}, {refs.uints[0]}, {period}, (real_t){jitter}, "
             f"(real_t){exponent}, {int(self.metric)}, &{sx}, &{sy});"
         )
         names = []
@@ -94,9 +107,9 @@ class Voronoi(Generator):
             if self.tileable:  # sites wrap: positions are periodic in [0, 1)
                 texture = f"({texture} - floor({texture}))"
             names.append(em.declare("coord", texture))
-        return codegen.Val("coord", tuple(names))
+        return Val("coord", tuple(names))
 
-    def describe(self):
+    def describe(self) -> str:
         name = next(k for k, v in _OUTPUTS.items() if v == self.output)
         metric = next(k for k, v in _METRICS.items() if v == self.metric)
         extra = ", tileable=True" if self.tileable else ""
@@ -108,16 +121,16 @@ class Voronoi(Generator):
 
 def voronoi(
     *,
-    scale=1.0,
-    seed=0,
-    jitter=1.0,
-    metric="euclidean",
-    exponent=3.0,
-    output="f1",
-    smoothness=0.0,
-    tileable=False,
-    at=None,
-):
+    scale: float = 1.0,
+    seed: int = 0,
+    jitter: float = 1.0,
+    metric: str = "euclidean",
+    exponent: float = 3.0,
+    output: str = "f1",
+    smoothness: float = 0.0,
+    tileable: bool = False,
+    at: tuple | None = None,
+) -> Field:
     """Voronoi cell texture: distances to, and properties of, the nearest jittered sites.
 
     Parameters
@@ -190,7 +203,7 @@ def voronoi(
     >>> cells.render((32, 32)).shape
     (32, 32)
     """
-    scale, seed = _check_common(scale, seed, tileable)
+    scale, seed = check_lattice(scale, seed, tileable)
     jitter = check_real("jitter", jitter, low=0, high=1)
     # the bounds keep the exact search finite (kernels/voronoi/cells.cl, _TL_VOR_MAX_RING)
     exponent = check_real("exponent", exponent, low=0.25)
@@ -207,9 +220,7 @@ def voronoi(
             )
         # the same norms, measured by their exact closed forms
         metric = {1.0: "manhattan", 2.0: "euclidean"}.get(exponent, metric)
-    at = _check_at(at)
-    if len(at) != 2:
-        raise ValueError(f"at must have 2 components (voronoi is 2D), got {len(at)}")
+    at = check_at(at, dims=(2,))
     return Voronoi(
         at,
         scale,

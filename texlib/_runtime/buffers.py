@@ -1,4 +1,4 @@
-"""Host buffers: aligned NumPy outputs that CPU devices write in place.
+"""Host and device buffers: aligned NumPy outputs that CPU devices write in place, inputs.
 
 ``aligned_empty`` allocates an array whose data starts on a 128-byte boundary, so PoCL can
 use it directly as the storage of a ``USE_HOST_PTR`` buffer; ``OutputBuffer`` wraps an output
@@ -8,15 +8,21 @@ copy back elsewhere.
 
 from __future__ import annotations
 
+from types import TracebackType
+from typing import TYPE_CHECKING
+
 import numpy as np
 import pyopencl as cl
 
-from ._device import context_facts
+if TYPE_CHECKING:
+    from .context import Runtime
 
-__all__ = ["OutputBuffer", "aligned_empty"]
+__all__ = ["OutputBuffer", "aligned_empty", "copied_buffer", "host_buffer"]
 
 
-def aligned_empty(shape, dtype, align=128, *, zeroed=False):
+def aligned_empty(
+    shape: tuple[int, ...], dtype: np.typing.DTypeLike, align: int = 128, *, zeroed: bool = False
+) -> np.ndarray:
     """A C-contiguous array whose data starts on an ``align``-byte boundary (PoCL then uses
     it in place for a host-pointer buffer): uninitialised, or zeros when ``zeroed`` (from
     calloc, so pages a kernel never touches are never faulted in)."""
@@ -25,6 +31,17 @@ def aligned_empty(shape, dtype, align=128, *, zeroed=False):
     raw = (np.zeros if zeroed else np.empty)(nbytes + align, np.uint8)
     start = -raw.ctypes.data % align
     return raw[start : start + nbytes].view(dtype).reshape(shape)
+
+
+def host_buffer(context: cl.Context, array: np.ndarray) -> cl.Buffer:
+    """A read-only buffer over a C-contiguous array (used in place on CPU devices)."""
+    return cl.Buffer(context, cl.mem_flags.READ_ONLY | cl.mem_flags.USE_HOST_PTR, hostbuf=array)
+
+
+def copied_buffer(context: cl.Context, array: np.ndarray) -> cl.Buffer:
+    """A read-only buffer holding a copy of ``array`` (one element if it is empty)."""
+    data = np.ascontiguousarray(array) if array.size else np.zeros(1, array.dtype)
+    return cl.Buffer(context, cl.mem_flags.READ_ONLY | cl.mem_flags.COPY_HOST_PTR, hostbuf=data)
 
 
 class OutputBuffer:
@@ -36,22 +53,27 @@ class OutputBuffer:
     canvas they update): it is copied to the device first where there is no zero-copy.
     """
 
-    def __init__(self, queue, out, *, keep_contents=False):
-        self.queue, self.out = queue, out
+    def __init__(self, rt: Runtime, out: np.ndarray, *, keep_contents: bool = False) -> None:
+        self.queue, self.out = rt.queue, out
         mf = cl.mem_flags
-        self.zero_copy = context_facts(queue.context).host_unified_memory
+        self.zero_copy = rt.facts.host_unified_memory
         access = mf.READ_WRITE if keep_contents else mf.WRITE_ONLY
         if self.zero_copy:
-            self.buffer = cl.Buffer(queue.context, access | mf.USE_HOST_PTR, hostbuf=out)
+            self.buffer = cl.Buffer(rt.context, access | mf.USE_HOST_PTR, hostbuf=out)
         elif keep_contents:
-            self.buffer = cl.Buffer(queue.context, access | mf.COPY_HOST_PTR, hostbuf=out)
+            self.buffer = cl.Buffer(rt.context, access | mf.COPY_HOST_PTR, hostbuf=out)
         else:
-            self.buffer = cl.Buffer(queue.context, access, out.nbytes)
+            self.buffer = cl.Buffer(rt.context, access, out.nbytes)
 
-    def __enter__(self):
+    def __enter__(self) -> OutputBuffer:
         return self
 
-    def __exit__(self, exc_type, exc, tb):
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> bool:
         if exc_type is None:
             if self.zero_copy:
                 mapped, _ = cl.enqueue_map_buffer(

@@ -4,26 +4,32 @@ Choice of the default device, in order: ``PYOPENCL_CTX`` (pyopencl's own variabl
 ``TEXLIB_DEVICE`` (``"P:D"`` platform and device indices, or a case-insensitive substring of
 "platform name / device name"), then PoCL (the CPU device installed from PyPI), then the first
 device of the first platform.
+
+:func:`simulate_device` makes code see another device profile (narrower vectors, no fp64, no
+zero-copy outputs, ...) on the device at hand: the one supported way for tests to exercise
+the code paths of devices they do not have.
 """
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
+import dataclasses
 import os
 import threading
-import weakref
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import pyopencl as cl
 
-from .errors import DeviceError
+from ..errors import DeviceError
 
 __all__ = [
     "DeviceFacts",
-    "context_facts",
     "default_context",
     "device_facts",
-    "get_queue",
     "list_devices",
+    "simulate_device",
 ]
 
 _POCL_NAME = "Portable Computing Language"
@@ -36,7 +42,7 @@ _FIX = (
 
 @dataclass(frozen=True)
 class DeviceFacts:
-    """What codegen needs to know about a device.
+    """What texlib needs to know about a device to generate and launch its kernels.
 
     Attributes
     ----------
@@ -46,7 +52,7 @@ class DeviceFacts:
         Whether ``double`` is supported (``cl_khr_fp64`` or a double-precision config).
     vector_width : int
         Pixels per work-item for float kernels (the preferred float vector width, one of
-        1, 2, 4, 8, 16): 16 on AVX-512 PoCL, usually 1 on GPUs.
+        1, 2, 4, 8, 16): 16 on AVX-512 PoCL, 8 on AVX2, usually 1 on GPUs.
     vector_width_double : int
         The same for ``precision="float64"`` kernels.
     host_unified_memory : bool
@@ -55,16 +61,12 @@ class DeviceFacts:
         Whether ``-cl-fp32-correctly-rounded-divide-sqrt`` is supported (float32 mode uses it).
     grid_local_size, points_local_size : tuple of int or None
         Work-group shapes for the 2D grid and 1D points kernels. PoCL compiles a kernel once
-        per work-group shape (about 0.1 s each), so CPU devices get one fixed shape for every
-        render size; other devices let the driver choose (None).
+        per work-group shape, so CPU devices get one fixed shape for every render size;
+        other devices let the driver choose (None).
     grid_rows : int
         Pixel rows per work-item of the grid kernel: 4 on CPU devices, 1 elsewhere. On a CPU
         the rows share their x-only work and give the out-of-order core independent
-        evaluations to overlap. Against 2 rows (A/B, 2048^2): 2D Perlin +15%, bicubic value
-        noise +10%, white noise +50%, marble +5%; Voronoi, whose loops the compiler does not
-        unroll, is unchanged, and fractals of lattice noises evaluate the rows in one octave
-        loop instead (``codegen._fuses_rows``). 8 rows gained a little more on the simple
-        noises but cost Voronoi 5%.
+        evaluations to overlap (figures in ``docs/performance.md``).
     """
 
     name: str
@@ -75,12 +77,12 @@ class DeviceFacts:
     vector_width_double: int
     host_unified_memory: bool
     correctly_rounded_divide_sqrt: bool
-    grid_local_size: tuple | None
-    points_local_size: tuple | None
+    grid_local_size: tuple[int, ...] | None
+    points_local_size: tuple[int, ...] | None
     grid_rows: int
 
 
-def list_devices():
+def list_devices() -> list[tuple[int, int, str, str]]:
     """Return ``[(platform_index, device_index, platform_name, device_name), ...]``."""
     found = []
     try:
@@ -97,7 +99,8 @@ def list_devices():
     return found
 
 
-def _no_device(reason):
+def no_device_error(reason: str) -> DeviceError:
+    """A :class:`DeviceError` that lists the devices found and says how to fix it."""
     listed = list_devices()
     if listed:
         table = "\n".join(f"  {p}:{d}  {pn} / {dn}" for p, d, pn, dn in listed)
@@ -107,26 +110,26 @@ def _no_device(reason):
     return DeviceError(f"{reason}\n{found}\n{_FIX}")
 
 
-def _pick_device():
+def _pick_device() -> cl.Device:
     wanted = os.environ.get("TEXLIB_DEVICE", "").strip()
     listed = list_devices()
     if not listed:
-        raise _no_device("texlib found no OpenCL device.")
+        raise no_device_error("texlib found no OpenCL device.")
     platforms = cl.get_platforms()
 
-    def device(p, d):
+    def device(p: int, d: int) -> cl.Device:
         return platforms[p].get_devices()[d]
 
     if wanted:
         if ":" in wanted and all(part.strip().isdigit() for part in wanted.split(":", 1)):
             p, d = (int(part) for part in wanted.split(":", 1))
             if (p, d) not in {(pp, dd) for pp, dd, _, _ in listed}:
-                raise _no_device(f"TEXLIB_DEVICE={wanted!r} names no device.")
+                raise no_device_error(f"TEXLIB_DEVICE={wanted!r} names no device.")
             return device(p, d)
         for p, d, pn, dn in listed:
             if wanted.lower() in f"{pn} / {dn}".lower():
                 return device(p, d)
-        raise _no_device(f"TEXLIB_DEVICE={wanted!r} matches no device.")
+        raise no_device_error(f"TEXLIB_DEVICE={wanted!r} matches no device.")
     for p, d, pn, _ in listed:
         if pn == _POCL_NAME:
             return device(p, d)
@@ -135,11 +138,10 @@ def _pick_device():
 
 
 _lock = threading.Lock()
-_default = None
-_queues: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+_default: cl.Context | None = None
 
 
-def default_context():
+def default_context() -> cl.Context:
     """Return texlib's default ``pyopencl.Context``, created on first use.
 
     Raises
@@ -154,39 +156,16 @@ def default_context():
                 try:
                     _default = cl.create_some_context(interactive=False)
                 except (cl.Error, RuntimeError, ValueError) as err:
-                    raise _no_device(f"PYOPENCL_CTX={os.environ['PYOPENCL_CTX']!r}: {err}") from err
+                    raise no_device_error(
+                        f"PYOPENCL_CTX={os.environ['PYOPENCL_CTX']!r}: {err}"
+                    ) from err
             else:
                 _default = cl.Context([_pick_device()])
         return _default
 
 
-def get_queue(ctx=None):
-    """Return a command queue for ``ctx``.
-
-    Parameters
-    ----------
-    ctx : pyopencl.Context, pyopencl.CommandQueue or None
-        ``None`` uses the default context; a context gets one cached in-order queue; a queue
-        is used as it is.
-    """
-    if isinstance(ctx, cl.CommandQueue):
-        return ctx
-    if ctx is None:
-        ctx = default_context()
-    if not isinstance(ctx, cl.Context):
-        raise TypeError(
-            f"ctx must be a pyopencl.Context, a pyopencl.CommandQueue or None, "
-            f"got {type(ctx).__name__}"
-        )
-    with _lock:
-        queue = _queues.get(ctx)
-        if queue is None:
-            queue = _queues[ctx] = cl.CommandQueue(ctx)
-        return queue
-
-
-def device_facts(device):
-    """Return the :class:`DeviceFacts` of a ``pyopencl.Device``."""
+def device_facts(device: cl.Device) -> DeviceFacts:
+    """Return the :class:`DeviceFacts` of a ``pyopencl.Device`` (as it is, not simulated)."""
     fp64 = "cl_khr_fp64" in device.extensions or bool(device.double_fp_config)
     rounded = cl.device_fp_config.CORRECTLY_ROUNDED_DIVIDE_SQRT
     cpu = bool(device.type & cl.device_type.CPU)
@@ -205,17 +184,54 @@ def device_facts(device):
     )
 
 
-def _width(preferred):
+def _width(preferred: int) -> int:
     preferred = max(int(preferred or 1), 1)
     return max(w for w in (1, 2, 4, 8, 16) if w <= preferred)
 
 
-_facts: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+# -- simulated profiles -------------------------------------------------------------------------
+
+_simulated: contextvars.ContextVar[dict | None] = contextvars.ContextVar(
+    "texlib_simulated_device", default=None
+)
 
 
-def context_facts(context):
-    """Return the :class:`DeviceFacts` of a context's first device (memoised per context)."""
-    facts = _facts.get(context)
-    if facts is None:
-        facts = _facts[context] = device_facts(context.devices[0])
-    return facts
+@contextlib.contextmanager
+def simulate_device(**changes: object) -> Iterator[None]:
+    """Within the ``with`` block, texlib sees the device with some facts changed.
+
+    For tests: run, on the device at hand, the code a device with another profile gets,
+    e.g. ``simulate_device(vector_width=1, grid_rows=1, host_unified_memory=False,
+    grid_local_size=None, points_local_size=None)`` for a GPU's layout or
+    ``simulate_device(fp64=False)`` for float coordinates. Only the calling thread (or
+    asyncio task) is affected; blocks nest, inner changes winning.
+
+    Parameters
+    ----------
+    **changes
+        Attributes of :class:`DeviceFacts` and their simulated values.
+
+    Raises
+    ------
+    TypeError
+        If a name is not a :class:`DeviceFacts` attribute.
+    """
+    fields = {f.name for f in dataclasses.fields(DeviceFacts)}
+    unknown = sorted(set(changes) - fields)
+    if unknown:
+        raise TypeError(
+            f"simulate_device: {', '.join(unknown)} not DeviceFacts attributes "
+            f"({', '.join(sorted(fields))})"
+        )
+    outer = _simulated.get() or {}
+    token = _simulated.set({**outer, **changes})
+    try:
+        yield
+    finally:
+        _simulated.reset(token)
+
+
+def apply_simulation(facts: DeviceFacts) -> DeviceFacts:
+    """``facts`` with the changes of the enclosing :func:`simulate_device` blocks."""
+    changes = _simulated.get()
+    return dataclasses.replace(facts, **changes) if changes else facts

@@ -1,0 +1,23 @@
+"""Field generators: lattice noises and their fractal sums, Voronoi cells, sin patterns and
+image lookups."""
+
+from .fractal import fbm, ridged, turbulence
+from .noise import perlin, value_noise, white_noise
+from .patterns import bands, marble
+from .texture import texture
+from .voronoi import VoronoiMetric, VoronoiOutput, voronoi
+
+__all__ = [
+    "VoronoiMetric",
+    "VoronoiOutput",
+    "bands",
+    "fbm",
+    "marble",
+    "perlin",
+    "ridged",
+    "texture",
+    "turbulence",
+    "value_noise",
+    "voronoi",
+    "white_noise",
+]

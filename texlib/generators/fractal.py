@@ -1,0 +1,191 @@
+"""Fractal sums of a lattice generator: fbm, turbulence and ridged noise.
+
+The octave loop runs inside the kernel (``kernels/noise/fractal.cl`` holds its state and each
+sum's step; this node only glues them around the base generator's call), so the octave
+count, lacunarity and gain are kernel arguments and never rebuild.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from .._runtime.validate import check_int, check_real
+from ..graph.codegen import Emitter, Val
+from ..graph.field import Arity, Field, Packed, Refs, RowFusion
+from .lattice import Generator
+
+__all__ = ["fbm", "ridged", "turbulence"]
+
+_STEPS = {
+    "fbm": "tl_fbm_step(&{acc}, {n}, o.amp);",
+    "turbulence": "tl_turbulence_step(&{acc}, {n}, o.amp);",
+    "ridged": "tl_ridged_step(&{acc}, &{prev}, {n}, o.amp, o.k);",
+}
+
+
+class Fractal(Field):
+    """A sum of octaves of a base generator, looped inside the kernel."""
+
+    has_loop = True  # the octaves
+
+    def __init__(
+        self, kind: str, base: Generator, octaves: int, lacunarity: float, gain: float
+    ) -> None:
+        self.kind, self.base = kind, base
+        self.inputs = base.inputs
+        self.includes = (*base.includes, "noise/fractal.cl")
+        self.octaves, self.lacunarity, self.gain = octaves, lacunarity, gain
+        # every lattice base gains from fused rows (the rows share the x axis's cells and
+        # take uniform axes at compile time), for a copy of the noise per fused row in the
+        # program; Voronoi bases avoid them
+        avoid = base.row_fusion is RowFusion.AVOID
+        self.row_fusion = RowFusion.AVOID if avoid else RowFusion.PREFER
+
+    def key(self) -> tuple:
+        return ("fractal", self.kind, self.base.key())
+
+    def arity(self) -> Arity:
+        return Arity(reals=3 + len(self.base.extra), uints=2)  # scale, lacunarity, gain, ...
+
+    def pack(self) -> Packed:
+        reals = (self.base.scale, self.lacunarity, self.gain, *self.base.extra)
+        return Packed(reals=reals, uints=(self.base.seed, self.octaves))
+
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
+        return self.emit_rows(em, [inputs], refs)[0]
+
+    def emit_rows(self, em: Emitter, rows: Sequence[Sequence[Val]], refs: Refs) -> list[Val]:
+        """Emit the octave loop once for every row of ``tl_field`` (``rows``: each row's
+        inputs); each octave's seed and offset are shared, and each row's noise is added to
+        its own sum in the same order as alone, so a row's value is the same bits either way.
+        """
+        scale, lacunarity, gain = refs.reals[:3]
+        seed, octaves = refs.uints
+        positions = []
+        for r, inputs in enumerate(rows):
+            em.row = r
+            positions.append(self.base.lattice_positions(em, inputs, scale))
+        tiled = int(self.base.tileable)
+        outs = [em.fresh() for _ in rows]
+        em.line(f"realv {', '.join(outs)};")
+        em.line("{")
+        period = scale if self.base.tileable else "(coord_t)0"
+        em.line(f"    tl_octave_t o = tl_octave_first({seed}, {period});")
+        for r in range(len(rows)):
+            em.line(f"    realv acc{r} = (realv)((real_t)0), prev{r} = (realv)((real_t)1);")
+        em.line(
+            f"    for (; o.k < (int){octaves}; "
+            f"tl_octave_next(&o, {seed}, (real_t){gain}, {lacunarity}, {tiled})) {{"
+        )
+        for r, pos in enumerate(positions):
+            moved = [f"{p} * o.freq + o.{o}" for p, o in zip(pos, ("ox", "oy", "oz"), strict=False)]
+            call = self.base.call(moved, "o.seed", "o.period", refs.reals[3:])
+            em.line(f"        const realv n{r} = {call};")
+            step = _STEPS[self.kind].format(acc=f"acc{r}", prev=f"prev{r}", n=f"n{r}")
+            em.line(f"        {step}")
+        em.line("    }")
+        for r, out in enumerate(outs):
+            em.line(f"    {out} = acc{r} / o.norm;")
+        em.line("}")
+        return [Val("real", (out,)) for out in outs]
+
+    def describe(self) -> str:
+        return (
+            f"{self.kind}({self.base.describe()}, octaves={self.octaves}, "
+            f"lacunarity={self.lacunarity:g}, gain={self.gain:g})"
+        )
+
+
+def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain: object) -> Field:
+    if not isinstance(noise, Generator) or noise.channels != 1:
+        raise TypeError(
+            f"noise must be a 1-channel field made by a texlib generator (perlin, "
+            f"value_noise, white_noise, voronoi), got {noise!r}"
+        )
+    octaves = check_int("octaves", octaves, low=1, high=32)
+    lacunarity = check_real("lacunarity", lacunarity, low=0, low_open=True)
+    gain = check_real("gain", gain, low=0, low_open=True)
+    if noise.tileable and not lacunarity.is_integer():
+        raise ValueError(
+            f"lacunarity must be an integer when the noise is tileable (each octave's period "
+            f"is scale * lacunarity**k), got {lacunarity!r}"
+        )
+    return Fractal(kind, noise, octaves, lacunarity, gain)
+
+
+def fbm(
+    noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float = 0.5
+) -> Field:
+    """Fractional Brownian motion: a normalised sum of octaves of ``noise``.
+
+    ``fbm = sum_k gain**k n_k / sum_k gain**k`` where octave ``k`` evaluates the base at
+    ``lacunarity**k`` times its lattice position, plus a per-octave lattice offset, with a
+    per-octave seed (octave 0 is the base itself: ``octaves=1`` equals ``noise``).
+
+    Parameters
+    ----------
+    noise : Field
+        A field made by :func:`perlin`, :func:`value_noise` or :func:`white_noise`.
+    octaves : int
+        In [1, 32]; a kernel argument (changing it does not rebuild).
+    lacunarity : float
+        Frequency ratio between octaves (> 0; an integer when ``noise`` is tileable, which
+        keeps the sum tileable).
+    gain : float
+        Amplitude ratio between octaves (> 0).
+
+    Returns
+    -------
+    Field
+        1 channel, in the base's range ([-1, 1] for perlin and value noise); the sum of
+        amplitudes divides, so the range does not grow with the octave count.
+
+    Notes
+    -----
+    Octave rules in ``kernels/noise/fractal.cl`` and ``docs/noise_spec.md`` section 7;
+    digest section 3 ("Multi-octave Perlin"). Measured max error against the float64
+    reference, 8 octaves of 2D Perlin: 1.9e-7 (near the origin and near 1e9).
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> tl.fbm(tl.perlin(scale=4), octaves=6).render((32, 32)).shape
+    (32, 32)
+    """
+    return _fractal("fbm", noise, octaves, lacunarity, gain)
+
+
+def turbulence(
+    noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float = 0.5
+) -> Field:
+    """Turbulence, the digest's "inflected" noise: ``sum_k gain**k |n_k| / sum_k gain**k``.
+
+    Same octaves as :func:`fbm`; ``octaves=1`` is ``|noise|``. Returns a 1-channel field in
+    [0, 1] (for signed bases in [-1, 1]). Digest section 3 ("Inflected Perlin").
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> float(tl.turbulence(tl.perlin(scale=4)).render((16, 16)).min()) >= 0
+    True
+    """
+    return _fractal("turbulence", noise, octaves, lacunarity, gain)
+
+
+def ridged(
+    noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float = 0.5
+) -> Field:
+    """Ridged noise: ``1 - |n|`` for one octave, a ridged multifractal for several.
+
+    ``s_k = 1 - |n_k|``; ``r_0 = s_0``; ``r_k = s_k * clamp(2 r_{k-1}, 0, 1)`` (Musgrave's
+    weighting: fine ridges only where coarser ones are high); the result is
+    ``sum_k gain**k r_k / sum_k gain**k``, a 1-channel field in [0, 1] (for signed bases in
+    [-1, 1]). Same octaves as :func:`fbm`. Digest section 3 ("Ridged Perlin").
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> float(tl.ridged(tl.perlin(scale=4), octaves=1).render((16, 16)).max()) <= 1
+    True
+    """
+    return _fractal("ridged", noise, octaves, lacunarity, gain)

@@ -1,0 +1,114 @@
+"""Lattice generators: the node every noise and Voronoi texture is, and their argument checks.
+
+Every generator evaluates at the lattice position ``scale * at`` (``at`` defaults to the
+texture coordinates ``(x, y)``, so ``scale`` is the number of lattice cells across the unit
+square: the lecture notes' ``noise(5x, 5y)`` is ``perlin(scale=5)``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from .._runtime.validate import check_int, check_real
+from ..graph.codegen import Emitter, Val
+from ..graph.field import Arity, Field, Packed, Refs
+from ..graph.ops import as_field, coords
+
+__all__ = ["MAX_SEED", "Generator", "check_at", "check_lattice", "check_seed"]
+
+MAX_SEED = 2**32 - 1
+_MAX_PERIOD = 2**31
+
+
+def check_seed(seed: object) -> int:
+    """``seed`` as an int in [0, 2**32 - 1], else TypeError/ValueError."""
+    return check_int("seed", seed, low=0, high=MAX_SEED)
+
+
+def check_lattice(scale: object, seed: object, tileable: object) -> tuple[float, int]:
+    """Check a generator's ``scale``, ``seed`` and ``tileable``; return ``(scale, seed)``."""
+    scale = check_real("scale", scale, low=0, low_open=True)
+    seed = check_seed(seed)
+    if not isinstance(tileable, bool):
+        raise TypeError(f"tileable must be True or False, got {tileable!r}")
+    if tileable and (not scale.is_integer() or scale > _MAX_PERIOD):
+        raise ValueError(
+            f"scale must be an integer in [1, {_MAX_PERIOD}] when tileable=True (the tile "
+            f"period is scale lattice cells), got {scale!r}"
+        )
+    return scale, seed
+
+
+def check_at(at: object, *, dims: Sequence[int] = (2, 3)) -> tuple[Field, ...]:
+    """``at`` (None, or a tuple of ``dims`` fields or numbers) as a tuple of 1-channel fields."""
+    if at is None:
+        return coords()
+    shapes = " or ".join("(" + ", ".join(f"f{a}" for a in "xyz"[:d]) + ")" for d in dims)
+    if isinstance(at, Field) or not isinstance(at, (tuple, list)):
+        raise TypeError(f"at must be a tuple {shapes} of fields or numbers, got {at!r}")
+    if len(at) not in dims:
+        listed = " or ".join(str(d) for d in dims)
+        raise ValueError(f"at must have {listed} components, got {len(at)}")
+    fields = tuple(as_field(a, f"at[{i}]") for i, a in enumerate(at))
+    for i, f in enumerate(fields):
+        if f.channels != 1:
+            raise ValueError(f"at[{i}] must be a 1-channel field, got {f.channels} channels")
+    return fields
+
+
+class Generator(Field):
+    """A lattice generator node: ``kind`` is perlin, value, white or voronoi.
+
+    Its kernel arguments are the reals ``scale`` then ``extra`` (generator-specific, e.g.
+    Voronoi's jitter) and the uint ``seed``. :meth:`call` writes the device-function call at
+    given lattice positions, which fractal sums reuse inside their octave loop.
+    """
+
+    def __init__(
+        self,
+        kind: str,
+        function: str,
+        source: str,
+        at: tuple[Field, ...],
+        scale: float,
+        seed: int,
+        tileable: bool,
+        extra: Sequence[float] = (),
+    ) -> None:
+        self.kind = kind
+        self.inputs = at
+        self.dims = len(at)
+        self.function = function.format(d=self.dims)
+        self.includes = (source,)
+        self.scale, self.seed, self.tileable = scale, seed, tileable
+        self.extra = tuple(extra)
+
+    def key(self) -> tuple:
+        return ("generator", self.function, self.tileable)
+
+    def arity(self) -> Arity:
+        return Arity(reals=1 + len(self.extra), uints=1)
+
+    def pack(self) -> Packed:
+        return Packed(reals=(self.scale, *self.extra), uints=(self.seed,))
+
+    def lattice_positions(self, em: Emitter, inputs: Sequence[Val], scale: str) -> list[str]:
+        """Emit ``scale * at`` per axis in coordinate precision; return the variable names."""
+        return [
+            em.declare("coord", f"{em.as_coord(a.kind, a.exprs[0])} * {scale}") for a in inputs
+        ]
+
+    def call(self, positions: Sequence[str], seed: str, period: str, extra: Sequence[str]) -> str:
+        """The C expression evaluating this noise at lattice ``positions`` (a realv)."""
+        return f"{self.function}({', '.join(positions)}, {seed}, {period})"
+
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
+        scale = refs.reals[0]
+        pos = self.lattice_positions(em, inputs, scale)
+        period = scale if self.tileable else "(coord_t)0"
+        value = self.call(pos, refs.uints[0], period, refs.reals[1:])
+        return Val("real", (em.declare("real", value),))
+
+    def describe(self) -> str:
+        extra = ", tileable=True" if self.tileable else ""
+        return f"{self.kind}(scale={self.scale:g}, seed={self.seed}{extra})"

@@ -1,0 +1,48 @@
+"""The field graph: :class:`Field` and its node protocol, element-wise nodes, codegen, and
+rendering (pixel grids with halos, points)."""
+
+from .field import Arity, Field, Packed, Refs, RowFusion
+from .ops import (
+    abs,
+    clamp,
+    coords,
+    cos,
+    exp,
+    floor,
+    fract,
+    log,
+    maximum,
+    minimum,
+    mix,
+    sin,
+    smoothstep,
+    sqrt,
+    stack,
+    tan,
+)
+from .render import show_source
+
+__all__ = [
+    "Arity",
+    "Field",
+    "Packed",
+    "Refs",
+    "RowFusion",
+    "abs",
+    "clamp",
+    "coords",
+    "cos",
+    "exp",
+    "floor",
+    "fract",
+    "log",
+    "maximum",
+    "minimum",
+    "mix",
+    "show_source",
+    "sin",
+    "smoothstep",
+    "sqrt",
+    "stack",
+    "tan",
+]

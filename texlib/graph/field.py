@@ -1,0 +1,289 @@
+"""Fields: lazy textures, and the node protocol every node of the field graph follows.
+
+A :class:`Field` is a function of texture coordinates ``(x, y)`` (x to the right, y down, the
+unit square by default). Operators and the functions of :mod:`texlib.graph.ops` build a
+graph; nothing is computed until :meth:`Field.render` or :meth:`Field.sample`, which turn the
+part of the graph the output depends on into one fused OpenCL kernel
+(:mod:`texlib.graph.codegen`).
+
+The node protocol
+-----------------
+Every node derives from :class:`Field` and declares, instead of being probed:
+
+- ``inputs`` (the fields it reads), ``channels``, ``includes`` (the ``.cl`` files it calls);
+- :meth:`Field.key`: its structure (what changes its code), no numbers;
+- :meth:`Field.arity`: how many reals, uints and images it takes as kernel arguments, and
+  :meth:`Field.pack`: their values. Codegen numbers every node's arguments, packs them and
+  checks that what a node packs (and the argument names its code uses) match what it
+  declared, so a wrong node fails loudly instead of shifting the arguments of the nodes
+  after it;
+- :meth:`Field.emit` (one row of pixels) or :meth:`Field.emit_rows` (several rows at once);
+- ``row_fusion`` (:class:`RowFusion`) and ``has_loop``: what the kernel's row handling
+  should do for graphs holding it.
+
+>>> import texlib as tl
+>>> x, y = tl.coords()
+>>> bands = (1 + tl.sin(50 * x)) / 2
+>>> bands.render((4, 4)).shape
+(4, 4)
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    import pyopencl as cl
+
+    from .codegen import Emitter, Val
+
+__all__ = ["Arity", "Field", "Packed", "Refs", "RowFusion"]
+
+
+@dataclass(frozen=True)
+class Arity:
+    """How many kernel arguments of each kind a node takes."""
+
+    reals: int = 0  #: numbers in coordinate precision (``P[...]``)
+    uints: int = 0  #: 32-bit unsigned integers: seeds, counts (``U[...]``)
+    buffers: int = 0  #: float32 images (``B0``, ``B1``, ...)
+
+
+@dataclass(frozen=True)
+class Packed:
+    """A node's kernel argument values, in the order of its :class:`Arity`."""
+
+    reals: tuple[float, ...] = ()
+    uints: tuple[int, ...] = ()
+    buffers: tuple[np.ndarray, ...] = ()
+
+
+@dataclass(frozen=True)
+class Refs:
+    """The C expressions codegen hands a node for its own arguments."""
+
+    reals: tuple[str, ...] = ()
+    uints: tuple[str, ...] = ()
+    buffers: tuple[str, ...] = ()
+
+
+class RowFusion(enum.Enum):
+    """Whether a graph holding the node evaluates several grid rows in one ``tl_field`` call.
+
+    A fractal's octave loop is too big for the compiler to unroll the grid kernel's row loop,
+    so it would run row after row; emitted once with every row's octave in its body, the rows
+    share their x-only work and interleave. Voronoi's searches gain too little for a copy of
+    each search per row in the program. Measurements: ``docs/performance.md``.
+    """
+
+    NEUTRAL = "neutral"  #: no preference
+    PREFER = "prefer"  #: fuse rows, unless another node avoids it
+    AVOID = "avoid"  #: never fuse rows
+
+
+class Field:
+    """A lazy texture: a node of the field graph (see the module docstring's protocol)."""
+
+    inputs: tuple[Field, ...] = ()
+    channels: int = 1
+    includes: tuple[str, ...] = ()
+    row_fusion: RowFusion = RowFusion.NEUTRAL
+    has_loop: bool = False  #: a loop in its code: the grid kernel then does not unroll rows
+
+    def key(self) -> tuple[Any, ...]:
+        """The node's structure: everything that changes its code, no numbers."""
+        return (type(self).__name__,)
+
+    def arity(self) -> Arity:
+        """How many reals, uints and images the node takes as kernel arguments."""
+        return Arity()
+
+    def pack(self) -> Packed:
+        """The node's kernel argument values (as many of each kind as :meth:`arity` says)."""
+        return Packed()
+
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
+        """Write the node's code for one row through ``em``; return its value.
+
+        ``inputs`` are the values of :attr:`inputs` (for the row ``em.row``), ``refs`` the
+        C expressions of the node's own arguments.
+        """
+        raise NotImplementedError(f"{type(self).__name__} does not implement emit()")
+
+    def emit_rows(self, em: Emitter, rows: Sequence[Sequence[Val]], refs: Refs) -> list[Val]:
+        """Write the node's code for several rows at once (``rows``: each row's inputs).
+
+        The default emits each row on its own; a node whose rows share work (a fractal's
+        octave loop) overrides it.
+        """
+        values = []
+        for r, inputs in enumerate(rows):
+            em.row = r
+            values.append(self.emit(em, inputs, refs))
+        return values
+
+    # -- arithmetic ----------------------------------------------------------------------------
+
+    def __add__(self, other: object) -> Field:
+        return ops.binary("add", self, other)
+
+    def __radd__(self, other: object) -> Field:
+        return ops.binary("add", other, self)
+
+    def __sub__(self, other: object) -> Field:
+        return ops.binary("sub", self, other)
+
+    def __rsub__(self, other: object) -> Field:
+        return ops.binary("sub", other, self)
+
+    def __mul__(self, other: object) -> Field:
+        return ops.binary("mul", self, other)
+
+    def __rmul__(self, other: object) -> Field:
+        return ops.binary("mul", other, self)
+
+    def __truediv__(self, other: object) -> Field:
+        return ops.binary("div", self, other)
+
+    def __rtruediv__(self, other: object) -> Field:
+        return ops.binary("div", other, self)
+
+    def __pow__(self, other: object) -> Field:
+        return ops.binary("pow", self, other)
+
+    def __rpow__(self, other: object) -> Field:
+        return ops.binary("pow", other, self)
+
+    def __neg__(self) -> Field:
+        return ops.Op("neg", (self,))
+
+    def __pos__(self) -> Field:
+        return self
+
+    def __abs__(self) -> Field:
+        return ops.Op("abs", (self,))
+
+    def __bool__(self) -> bool:
+        raise TypeError(
+            "a Field has no truth value (it is a lazy texture); use texlib.minimum/maximum/"
+            "clamp instead of Python's min/max/if"
+        )
+
+    __array_ufunc__ = None  # numpy scalars defer to Field's operators instead of broadcasting
+
+    # -- evaluation ----------------------------------------------------------------------------
+
+    def render(
+        self,
+        shape: tuple[int, int],
+        *,
+        region: tuple[float, float, float, float] | None = None,
+        halo: int = 0,
+        dtype: np.typing.DTypeLike = np.float32,
+        ctx: cl.Context | cl.CommandQueue | None = None,
+        precision: str = "float32",
+        out: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Evaluate the field on a pixel grid.
+
+        Parameters
+        ----------
+        shape : (int, int)
+            ``(rows, cols)``, each in [1, 65536].
+        region : (float, float, float, float), optional
+            ``(x0, y0, x1, y1)`` in texture coordinates, ``x1 > x0`` and ``y1 > y0``; default
+            the unit square. Pixel ``(r, c)`` samples ``x = x0 + (c + 0.5) (x1 - x0) / cols``,
+            ``y = y0 + (r + 0.5) (y1 - y0) / rows``. A region rendered alone equals the same
+            pixels of a larger render on the same pixel grid, bit for bit.
+        halo : int
+            Pixels added on every side, in [0, 65536]: the result is
+            ``(rows + 2 halo, cols + 2 halo)``, the region grown by ``halo`` pixels on the
+            same pixel grid (pixel ``(halo, halo)`` is pixel ``(0, 0)`` of the plain render,
+            with the same bits). For neighbourhood operations (filters, normals, tiles).
+        dtype : {numpy.float32, numpy.float64}
+            Output type (float64 needs a device with fp64).
+        ctx : pyopencl.Context or pyopencl.CommandQueue, optional
+            Device to run on; default texlib's default device (PoCL).
+        precision : {"float32", "fast", "float64"}
+            ``"float32"``: float arithmetic without relaxed math or contraction, coordinates
+            and lattice positions in double where the device has fp64 (results do not depend
+            on the compiler's whim); ``"fast"``: ``-cl-fast-relaxed-math`` and native
+            transcendental functions (errors of order 1e-6 through sin/exp, coordinates still
+            in double, so huge coordinates stay exact); ``"float64"``: everything in double
+            (devices with fp64).
+        out : numpy.ndarray, optional
+            A C-contiguous array of the result's shape and ``dtype`` to write into (and
+            return) instead of a new one: repeated renders then skip allocating and
+            first-touching fresh memory.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(rows, cols)`` for a 1-channel field, ``(rows, cols, channels)`` otherwise
+            (each side grown by ``2 halo``).
+
+        Raises
+        ------
+        TypeError, ValueError
+            For a bad shape, region, halo, dtype, precision or ``out``; a float64 request
+            on a device without fp64.
+        """
+        from .render import render
+
+        return render(
+            self,
+            shape,
+            region=region,
+            halo=halo,
+            dtype=dtype,
+            ctx=ctx,
+            precision=precision,
+            out=out,
+        )
+
+    def sample(
+        self,
+        x: np.typing.ArrayLike,
+        y: np.typing.ArrayLike,
+        *,
+        ctx: cl.Context | cl.CommandQueue | None = None,
+        precision: str = "float32",
+    ) -> np.ndarray:
+        """Evaluate the field at arbitrary points.
+
+        Parameters
+        ----------
+        x, y : array_like of float
+            Texture coordinates (float64; broadcast against each other).
+        ctx, precision
+            As in :meth:`render`.
+
+        Returns
+        -------
+        numpy.ndarray of float32
+            The broadcast shape of ``x`` and ``y`` (plus a trailing channel axis for
+            multi-channel fields). NaN coordinates give NaN wherever a value depends on the
+            position within a lattice cell (the noises' interpolation, Voronoi distances);
+            cell hashes (white noise, Voronoi cell_value and cell_id) take cell 0. Infinite
+            ones clamp like any lattice position beyond 2**51 - 1
+            (``docs/noise_spec.md`` section 3).
+        """
+        from .render import sample
+
+        return sample(self, x, y, ctx=ctx, precision=precision)
+
+    def __repr__(self) -> str:
+        return f"<texlib.Field {self.describe()}>"
+
+    def describe(self) -> str:
+        """A readable expression of the graph (for reprs and the gallery)."""
+        args = ", ".join(c.describe() for c in self.inputs)
+        return f"{type(self).__name__.lower()}({args})"
+
+
+from . import ops  # noqa: E402  (ops derives its nodes from Field)

@@ -1,0 +1,282 @@
+"""Element-wise nodes of the field graph and the functions that build them.
+
+Coordinates, numbers, arithmetic (``+ - * / **``, ``abs``) and the element-wise functions
+(``sin cos tan floor fract sqrt exp log minimum maximum clamp mix smoothstep``), and
+``stack`` for multi-channel fields. Each node keeps the precision its operands allow: exact
+arithmetic on coordinates stays in coordinate precision (double on fp64 devices), so a
+generator fed ``at=(x + 1e8, y)`` keeps every bit.
+"""
+
+from __future__ import annotations
+
+import numbers
+from collections.abc import Sequence
+
+from .codegen import Emitter, Val
+from .field import Arity, Field, Packed, Refs
+
+__all__ = [
+    "Const",
+    "Coord",
+    "Op",
+    "Stack",
+    "abs",
+    "as_field",
+    "binary",
+    "clamp",
+    "coords",
+    "cos",
+    "exp",
+    "floor",
+    "fract",
+    "log",
+    "maximum",
+    "minimum",
+    "mix",
+    "sin",
+    "smoothstep",
+    "sqrt",
+    "stack",
+    "tan",
+]
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def as_field(value: object, name: str = "value") -> Field:
+    """Return ``value`` as a Field (numbers become constants); TypeError otherwise."""
+    if isinstance(value, Field):
+        return value
+    if _is_number(value):
+        return Const(float(value))
+    raise TypeError(f"{name} must be a Field or a real number, got {type(value).__name__}")
+
+
+class Coord(Field):
+    """The texture coordinate ``x`` (axis 0) or ``y`` (axis 1), in coordinate precision."""
+
+    def __init__(self, axis: int) -> None:
+        self.axis = axis
+
+    def key(self) -> tuple:
+        return ("coord", self.axis)
+
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
+        return Val("coord", (f"{'xy'[self.axis]}s[{em.row}]",))
+
+    def describe(self) -> str:
+        return "xy"[self.axis]
+
+
+class Const(Field):
+    """A number (a kernel argument, so changing it does not rebuild)."""
+
+    def __init__(self, value: float) -> None:
+        self.value = float(value)
+
+    def arity(self) -> Arity:
+        return Arity(reals=1)
+
+    def pack(self) -> Packed:
+        return Packed(reals=(self.value,))
+
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
+        return Val("num", (refs.reals[0],))
+
+    def describe(self) -> str:
+        return repr(self.value)
+
+
+# name: (C template, result kind: "exact" keeps coordinate precision, "real" does not)
+_OPS = {
+    "add": ("({0} + {1})", "exact"),
+    "sub": ("({0} - {1})", "exact"),
+    "mul": ("({0} * {1})", "exact"),
+    "div": ("({0} / {1})", "exact"),
+    "neg": ("(-{0})", "exact"),
+    "abs": ("fabs({0})", "exact"),
+    "floor": ("floor({0})", "exact"),
+    "fract": ("({0} - floor({0}))", "exact"),
+    "minimum": ("fmin({0}, {1})", "exact"),
+    "maximum": ("fmax({0}, {1})", "exact"),
+    "clamp": ("fmin(fmax({0}, {1}), {2})", "exact"),
+    "pow": ("pow({0}, {1})", "real"),
+    "sin": ("TL_SIN({0})", "real"),
+    "cos": ("TL_COS({0})", "real"),
+    "tan": ("TL_TAN({0})", "real"),
+    "sqrt": ("TL_SQRT({0})", "real"),
+    "exp": ("TL_EXP({0})", "real"),
+    "log": ("TL_LOG({0})", "real"),
+    "mix": ("({0} + ({1} - {0}) * {2})", "real"),
+    "smoothstep": ("tl_smoothstep({0}, {1}, {2})", "real"),
+}
+_SYMBOLS = {"add": "+", "sub": "-", "mul": "*", "div": "/", "pow": "**"}
+
+
+def _broadcast_channels(op: str, fields: Sequence[Field], names: Sequence[str]) -> int:
+    channels = {f.channels for f in fields} - {1}
+    if len(channels) > 1:
+        listed = ", ".join(f"{n} has {f.channels}" for n, f in zip(names, fields, strict=True))
+        raise ValueError(
+            f"{op}: fields of mismatched channels ({listed}); channel counts must be equal or 1"
+        )
+    return channels.pop() if channels else 1
+
+
+class Op(Field):
+    """An element-wise operation; multi-channel operands broadcast against 1-channel ones."""
+
+    def __init__(
+        self, op: str, inputs: Sequence[Field], names: Sequence[str] | None = None
+    ) -> None:
+        self.op = op
+        self.inputs = tuple(inputs)
+        names = names or [f"argument {i + 1}" for i in range(len(self.inputs))]
+        self.channels = _broadcast_channels(op, self.inputs, names)
+        self.includes = ("common/interp.cl",) if op == "smoothstep" else ()
+
+    def key(self) -> tuple:
+        return ("op", self.op)
+
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
+        template, mode = _OPS[self.op]
+        kind = em.promote(*(a.kind for a in inputs)) if mode == "exact" else "real"
+        exprs = []
+        for k in range(self.channels):
+            operands = [em.as_vector(a.kind, kind, a.exprs[k % a.channels]) for a in inputs]
+            exprs.append(em.declare(kind, template.format(*operands)))
+        return Val(kind, tuple(exprs))
+
+    def describe(self) -> str:
+        parts = [c.describe() for c in self.inputs]
+        if self.op in _SYMBOLS:
+            return f"({parts[0]} {_SYMBOLS[self.op]} {parts[1]})"
+        if self.op == "neg":
+            return f"(-{parts[0]})"
+        return f"{self.op}({', '.join(parts)})"
+
+
+class Stack(Field):
+    """Channels of several fields side by side (2-4 channels in all)."""
+
+    def __init__(self, fields: Sequence[Field]) -> None:
+        self.inputs = tuple(fields)
+        self.channels = sum(f.channels for f in self.inputs)
+
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
+        kind = em.promote(*(a.kind for a in inputs))
+        exprs = [em.as_vector(a.kind, kind, e) for a in inputs for e in a.exprs]
+        return Val(kind, tuple(exprs))
+
+    def describe(self) -> str:
+        return f"stack({', '.join(c.describe() for c in self.inputs)})"
+
+
+def binary(op: str, a: object, b: object) -> Field:
+    """``a op b`` for Field operators (``NotImplemented`` when an operand is not a field or
+    a number, so Python tries the other operand)."""
+    if not (isinstance(a, Field) or _is_number(a)) or not (isinstance(b, Field) or _is_number(b)):
+        return NotImplemented
+    return Op(op, (as_field(a), as_field(b)), names=("left operand", "right operand"))
+
+
+def _function(op: str, *args: object, names: Sequence[str]) -> Field:
+    fields = [as_field(a, n) for a, n in zip(args, names, strict=True)]
+    return Op(op, fields, names=names)
+
+
+_X, _Y = Coord(0), Coord(1)
+
+
+def coords() -> tuple[Field, Field]:
+    """Return the texture coordinates ``(x, y)`` as fields (x right, y down)."""
+    return _X, _Y
+
+
+def sin(a: Field | float) -> Field:
+    """Sine of ``a`` (radians), element-wise."""
+    return _function("sin", a, names=("a",))
+
+
+def cos(a: Field | float) -> Field:
+    """Cosine of ``a`` (radians), element-wise."""
+    return _function("cos", a, names=("a",))
+
+
+def tan(a: Field | float) -> Field:
+    """Tangent of ``a`` (radians), element-wise."""
+    return _function("tan", a, names=("a",))
+
+
+def abs(a: Field | float) -> Field:
+    """Absolute value of ``a``, element-wise (keeps coordinate precision)."""
+    return _function("abs", a, names=("a",))
+
+
+def floor(a: Field | float) -> Field:
+    """Largest integer not above ``a``, element-wise (keeps coordinate precision)."""
+    return _function("floor", a, names=("a",))
+
+
+def fract(a: Field | float) -> Field:
+    """``a - floor(a)``, in [0, 1) (keeps coordinate precision)."""
+    return _function("fract", a, names=("a",))
+
+
+def sqrt(a: Field | float) -> Field:
+    """Square root of ``a`` (NaN below 0)."""
+    return _function("sqrt", a, names=("a",))
+
+
+def exp(a: Field | float) -> Field:
+    """``e ** a``."""
+    return _function("exp", a, names=("a",))
+
+
+def log(a: Field | float) -> Field:
+    """Natural logarithm of ``a`` (NaN below 0, -inf at 0)."""
+    return _function("log", a, names=("a",))
+
+
+def minimum(a: Field | float, b: Field | float) -> Field:
+    """Element-wise minimum (OpenCL ``fmin``: a NaN operand yields the other one)."""
+    return _function("minimum", a, b, names=("a", "b"))
+
+
+def maximum(a: Field | float, b: Field | float) -> Field:
+    """Element-wise maximum (OpenCL ``fmax``: a NaN operand yields the other one)."""
+    return _function("maximum", a, b, names=("a", "b"))
+
+
+def clamp(a: Field | float, lo: Field | float, hi: Field | float) -> Field:
+    """``minimum(maximum(a, lo), hi)``."""
+    return _function("clamp", a, lo, hi, names=("a", "lo", "hi"))
+
+
+def mix(a: Field | float, b: Field | float, t: Field | float) -> Field:
+    """Linear blend ``a + (b - a) * t`` (``t`` = 0 gives ``a``, 1 gives ``b``)."""
+    return _function("mix", a, b, t, names=("a", "b", "t"))
+
+
+def smoothstep(
+    edge0: Field | float, edge1: Field | float, a: Field | float
+) -> Field:
+    """Hermite step: 0 below ``edge0``, 1 above ``edge1``, ``3t^2 - 2t^3`` between."""
+    return _function("smoothstep", edge0, edge1, a, names=("edge0", "edge1", "a"))
+
+
+def stack(*fields: Field | float) -> Field:
+    """Combine 2-4 channels (fields or numbers) into one multi-channel field.
+
+    Raises
+    ------
+    ValueError
+        If the total channel count is not in [2, 4].
+    """
+    items = [as_field(f, f"fields[{i}]") for i, f in enumerate(fields)]
+    total = sum(f.channels for f in items)
+    if not 2 <= total <= 4:
+        raise ValueError(f"fields: stack needs 2-4 channels in all, got {total}")
+    return Stack(items)
