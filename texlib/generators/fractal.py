@@ -143,8 +143,9 @@ def fbm(
     Notes
     -----
     Octave rules in ``kernels/noise/fractal.cl`` and ``docs/noise_spec.md`` section 7;
-    digest section 3 ("Multi-octave Perlin"). Measured max error against the float64
-    reference, 8 octaves of 2D Perlin: 1.9e-7 (near the origin and near 1e9).
+    the lecture notes' "Multi-octave Perlin" panel (docs/lectures.md, Noise). Measured max
+    error against the float64 reference, 8 octaves of 2D Perlin: 1.9e-7 (near the origin
+    and near 1e9).
 
     Examples
     --------
@@ -158,10 +159,11 @@ def fbm(
 def turbulence(
     noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float = 0.5
 ) -> Field:
-    """Turbulence, the digest's "inflected" noise: ``sum_k gain**k |n_k| / sum_k gain**k``.
+    """Turbulence, the lecture notes' "inflected" noise: ``sum_k gain**k |n_k| / sum_k gain**k``.
 
     Same octaves as :func:`fbm`; ``octaves=1`` is ``|noise|``. Returns a 1-channel field in
-    [0, 1] (for signed bases in [-1, 1]). Digest section 3 ("Inflected Perlin").
+    [0, 1] (for signed bases in [-1, 1]). The lecture notes' "Inflected Perlin" panels
+    (docs/lectures.md, Noise).
 
     Examples
     --------
@@ -180,7 +182,9 @@ def ridged(
     ``s_k = 1 - |n_k|``; ``r_0 = s_0``; ``r_k = s_k * clamp(2 r_{k-1}, 0, 1)`` (Musgrave's
     weighting: fine ridges only where coarser ones are high); the result is
     ``sum_k gain**k r_k / sum_k gain**k``, a 1-channel field in [0, 1] (for signed bases in
-    [-1, 1]). Same octaves as :func:`fbm`. Digest section 3 ("Ridged Perlin").
+    [-1, 1]). Same octaves as :func:`fbm`. The lecture notes' "Ridged Perlin" panels
+    (docs/lectures.md, Noise); Musgrave's ridged multifractal ("Texturing and Modeling: A
+    Procedural Approach").
 
     Examples
     --------

@@ -49,12 +49,14 @@ def perlin(
 
     Notes
     -----
-    Kernel ``kernels/noise/gradient.cl``; digest section 3 ("10x10 Gradient (Perlin)",
-    ``noise(5x, 5y)``); definition ``docs/noise_spec.md`` section 4. Measured max error
-    against the float64 reference with ``precision="float32"`` (``tests/reference/
-    measure_errors.py``: 5 seeds, 5 scales, near the origin and at lattice positions near
-    1e9): 3.0e-7 (2D), 2.1e-7 (3D). The fade's upper half is evaluated from its mirror
-    image, which avoids the polynomial's cancellation near t = 1 (1.6e-6 otherwise).
+    Kernel ``kernels/noise/gradient.cl``: improved Perlin noise (Perlin 2002, "Improving
+    Noise"), the lecture notes' "10x10 Gradient (Perlin)" panel and the ``noise(5x, 5y)`` of
+    their formula panels (docs/lectures.md, Noise and Formula panels); definition
+    ``docs/noise_spec.md`` section 4. Measured max error against the float64 reference with
+    ``precision="float32"`` (``tests/reference/measure_errors.py``: 5 seeds, 5 scales, near
+    the origin and at lattice positions near 1e9): 3.0e-7 (2D), 2.1e-7 (3D). The fade's upper
+    half is evaluated from its mirror image, which avoids the polynomial's cancellation near
+    t = 1 (1.6e-6 otherwise).
 
     Examples
     --------
@@ -96,7 +98,8 @@ def value_noise(
 
     Notes
     -----
-    Kernel ``kernels/noise/value.cl``; digest section 3 ("10x10 Bilinear", "10x10 Bicubic");
+    Kernel ``kernels/noise/value.cl``; the lecture notes' "10x10 Bilinear" and "10x10 Bicubic"
+    panels (docs/lectures.md, Noise; bicubic: Catmull-Rom, Keys 1981 cubic convolution);
     ``docs/noise_spec.md`` section 5. Measured max error against the float64 reference
     (float32 mode, near the origin and near 1e9): 2.1e-7 (bilinear), 2.4e-7 (bicubic),
     1.8e-7 (trilinear), 2.1e-7 (tricubic).
@@ -134,8 +137,8 @@ def white_noise(
 
     Notes
     -----
-    Kernel ``kernels/noise/white.cl``; digest section 3 ("Pure noise");
-    ``docs/noise_spec.md`` section 6.
+    Kernel ``kernels/noise/white.cl``; the lecture notes' "Pure noise" panel
+    (docs/lectures.md, Noise); ``docs/noise_spec.md`` section 6.
 
     Examples
     --------

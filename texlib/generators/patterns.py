@@ -1,6 +1,7 @@
-"""Patterns built from the field API: the digest's formula panels.
+"""Patterns built from the field API: the lecture notes' formula panels.
 
-Each is an ordinary field expression (see its ``describe()``), so it fuses with anything else.
+The formulas are stated in docs/lectures.md, Formula panels. Each is an ordinary field
+expression (see its ``describe()``), so it fuses with anything else.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ def bands(*, frequency: float = 50.0) -> Field:
     Parameters
     ----------
     frequency : float
-        Angular frequency in radians per unit of x (finite); the digest's panel uses 50.
+        Angular frequency in radians per unit of x (finite); the lecture notes' panel uses 50.
 
     Examples
     --------
@@ -37,15 +38,16 @@ def bands(*, frequency: float = 50.0) -> Field:
 def marble(*, frequency: float = 50.0, scale: float = 5.0, seed: int = 0) -> Field:
     """Marble: ``(1 + sin(frequency * ((x + noise(scale x, scale y)) / 2))) / 2``, in [0, 1].
 
-    The digest's formula (section 3) with ``noise = perlin(scale=scale, seed=seed)``: bands
-    across x whose phase the noise bends.
+    The lecture notes' marble (docs/lectures.md, Formula panels) with
+    ``noise = perlin(scale=scale, seed=seed)``: bands across x whose phase the noise bends.
 
     Parameters
     ----------
     frequency : float
-        Angular frequency of the bands (finite); the digest uses 50.
+        Angular frequency of the bands (finite); the lecture notes use 50.
     scale : float
-        Lattice cells of the distorting noise across the unit square (> 0); digest: 5.
+        Lattice cells of the distorting noise across the unit square (> 0); the lecture notes
+        use 5.
     seed : int
         Seed of the noise, in [0, 2**32 - 1].
 

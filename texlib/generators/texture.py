@@ -61,11 +61,11 @@ def texture(
     cval: float = 0.0,
     at: tuple | None = None,
 ) -> Field:
-    """An image as a field: bilinear lookup at texture coordinates (digest section 3).
+    """An image as a field: bilinear lookup at texture coordinates (docs/lectures.md, Resampling).
 
     Pixel ``(r, c)`` of the image sits at texture coordinates ``((c + 0.5) / cols,
     (r + 0.5) / rows)``, the convention of every texlib render, so ``texture(img).render(
-    img.shape[:2])`` returns ``img``. Between pixel centres the digest's bilinear formula
+    img.shape[:2])`` returns ``img``. Between pixel centres the lecture notes' bilinear formula
     ``T(a,b) = (1-dx)(1-dy)T[i,j] + dx(1-dy)T[i+1,j] + (1-dx)dy T[i,j+1] + dx dy T[i+1,j+1]``
     interpolates.
 

@@ -184,8 +184,10 @@ def voronoi(
     Notes
     -----
     Kernel ``kernels/voronoi/cells.cl`` (its header states why the adaptive ring search is
-    exact and the tie rule: smaller distance, then smaller lattice row, then column); digest
-    section 3. Against the brute-force float64 reference (``tests/test_voronoi.py``): max
+    exact and the tie rule: smaller distance, then smaller lattice row, then column); the
+    lecture notes' Voronoi diagrams (docs/lectures.md), with one jittered site per lattice
+    cell as in Worley 1996, "A Cellular Texture Basis Function".
+    Against the brute-force float64 reference (``tests/test_voronoi.py``): max
     error 2e-6 for euclidean, manhattan and chebyshev outputs at every jitter; minkowski
     distances are ill-conditioned near the axes for small exponents (relative error 2.5e-4 at
     exponent 0.25, 1.8e-5 at 0.5, <= 8e-6 from 0.7 to 30; 6e-8 with precision="float64").

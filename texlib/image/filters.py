@@ -1,10 +1,10 @@
 """Image filters: gaussian, box, sharpen, sobel, laplacian, median (materialising steps).
 
-Digest section 3 names filtering ("smoothing, blur, edge detection, averaging") as a source
-of procedural textures. Every filter here takes an array, or a :class:`~texlib.field.Field`
-with ``shape=`` (and ``region=``), and returns an array; each matches the
-:mod:`scipy.ndimage` function of the same meaning in every border mode (the tests hold them
-to named float32 tolerances).
+The lecture notes name filtering (smoothing, blur, edge detection, averaging) as a source of
+procedural textures (docs/lectures.md, Filtering). Every filter here takes an array, or a
+:class:`~texlib.field.Field` with ``shape=`` (and ``region=``), and returns an array; each
+matches the :mod:`scipy.ndimage` function of the same meaning in every border mode (the
+tests hold them to named float32 tolerances).
 
 Border modes are :mod:`texlib.image.border`'s: scipy.ndimage's names and meanings, with a
 table of the other libraries' names.
@@ -327,7 +327,7 @@ def gaussian(
 
     Notes
     -----
-    Kernel ``kernels/filter/convolve.cl`` (digest section 3, filtering as smoothing/blur):
+    Kernel ``kernels/filter/convolve.cl`` (the lecture notes' smoothing and blur):
     weights ``exp(-x^2 / (2 sigma^2))`` normalised to sum 1, applied along axis 0 then axis
     1 from a local-memory tile. A radius larger than the image is exact in every mode (taps
     past a whole period of the extension are folded). NaN pixels spread only to the pixels
@@ -381,7 +381,7 @@ def box(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=N
 
     Notes
     -----
-    Kernel ``kernels/filter/convolve.cl`` (digest section 3, averaging), weights ``1/size``
+    Kernel ``kernels/filter/convolve.cl`` (the lecture notes' averaging), weights ``1/size``
     per axis. scipy sums with a running sum, so there one NaN spoils the rest of its row;
     here a NaN reaches only the windows that hold it.
 
@@ -574,7 +574,7 @@ def sobel(image, *, axis=None, mode="reflect", cval=0.0, shape=None, region=None
 
     Notes
     -----
-    Kernel ``kernels/filter/edges.cl`` (digest section 3, edge detection): ``[-1, 0, 1]``
+    Kernel ``kernels/filter/edges.cl`` (the lecture notes' edge detection): ``[-1, 0, 1]``
     along ``axis`` and ``[1, 2, 1]`` across it, the two 1-D passes with scipy's border
     semantics. Accuracy against scipy (float32): <= 2e-6 for values in [0, 1].
 
@@ -617,7 +617,7 @@ def laplacian(image, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=N
 
     Notes
     -----
-    Kernel ``kernels/filter/edges.cl`` (digest section 3, edge detection): ``[1, -2, 1]``
+    Kernel ``kernels/filter/edges.cl`` (the lecture notes' edge detection): ``[1, -2, 1]``
     along each axis, summed. Accuracy against scipy (float32): <= 2e-6 for values in [0, 1].
 
     Examples
@@ -665,7 +665,7 @@ def median(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ct
 
     Notes
     -----
-    Kernel ``kernels/filter/median.cl`` (digest section 3, smoothing): per pixel, the
+    Kernel ``kernels/filter/median.cl`` (the lecture notes' smoothing): per pixel, the
     ``n // 2 + 1`` smallest window values kept sorted by branch-free vector
     compare-exchanges, from a local-memory tile. Equal to scipy exactly (no arithmetic).
 

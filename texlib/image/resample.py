@@ -1,7 +1,7 @@
 """Resampling: bilinear resize, mipmaps, bilinear texture lookup and planar mapping.
 
-Digest section 3: texture coordinates, "resampling: abstract vs pixel texture coordinates",
-the bilinear formula
+From the lecture notes (docs/lectures.md, Texture mapping and Resampling): texture
+coordinates, resampling between abstract and pixel texture coordinates, the bilinear formula
 ``T(a,b) = (1-dx)(1-dy) T[i,j] + dx(1-dy) T[i+1,j] + (1-dx) dy T[i,j+1] + dx dy T[i+1,j+1]``
 and planar mapping ``u = u_min + (r - r_min)/(r_max - r_min) (u_max - u_min)``.
 
@@ -302,8 +302,9 @@ def resize_bilinear(image, shape, *, antialias=True, mode="nearest", cval=0.0, c
 
     Notes
     -----
-    Kernels ``kernels/resample/bilinear.cl`` (``resize_grid``: separable tables, digest
-    section 3 formula) and ``kernels/resample/mip.cl`` (exact 2x: 2048 -> 1024 either way).
+    Kernels ``kernels/resample/bilinear.cl`` (``resize_grid``: separable tables, the lecture
+    notes' bilinear formula) and ``kernels/resample/mip.cl`` (exact 2x: 2048 -> 1024 either
+    way).
 
     Examples
     --------
@@ -368,7 +369,8 @@ def mipmaps(image, *, levels=None, mode="wrap", ctx=None):
     ``kernels/resample/bilinear.cl`` ``resize_grid`` with exact area tables (odd sides).
     Float levels are enqueued back to back (each kernel reads the level above on the
     device, one wait in all); levels of at most 128 x 128 even input are averaged on the
-    host with the same float operations (bit-identical). Digest section 3 (resampling).
+    host with the same float operations (bit-identical). The lecture notes' resampling
+    (docs/lectures.md, Resampling).
 
     Examples
     --------
@@ -447,7 +449,7 @@ def mipmaps(image, *, levels=None, mode="wrap", ctx=None):
 
 
 def sample_bilinear(image, u, v, *, mode="wrap", cval=0.0, ctx=None):
-    """Bilinear lookup at texture coordinates, by the digest's formula.
+    """Bilinear lookup at texture coordinates, by the lecture notes' formula (docs/lectures.md).
 
     Parameters
     ----------
@@ -544,7 +546,7 @@ def _bounds(name, value):
 
 
 def planar_uv(points, bounds, *, uv=(0.0, 0.0, 1.0, 1.0)):
-    """Planar mapping of surface points to texture coordinates (digest section 3).
+    """Planar mapping of surface points to texture coordinates (docs/lectures.md, Texture mapping).
 
     ``u = u_min + (r - r_min) / (r_max - r_min) * (u_max - u_min)`` and likewise ``v`` from
     ``s``: the rectangle ``bounds`` of the surface's (r, s) plane maps linearly onto the

@@ -199,7 +199,7 @@ def _cover(
 def fill_polygon(
     shape, polygons, *, rule="nonzero", value=1.0, antialias=False, out=None, ctx=None
 ):
-    """Fill polygons with the digest's scanline ("ordered") fill, binary or anti-aliased.
+    """Fill polygons with the lecture notes' scanline ("ordered") fill, binary or anti-aliased.
 
     Parameters
     ----------
@@ -247,9 +247,10 @@ def fill_polygon(
     Notes
     -----
     Kernels ``scanline_fill_spans`` and ``scanline_cover_spans`` in
-    ``kernels/raster/scanline.cl``, digest section 1.1 ("ordered fill") in parallel form:
+    ``kernels/raster/scanline.cl``: the lecture notes' "ordered fill" (docs/lectures.md,
+    Filling; the step numbers are its) in parallel form:
     the edge table is built on the host, sorted by Y, without horizontal edges (step 6);
-    the rows are cut into bands, and one work-item per band runs the digest's loop over its
+    the rows are cut into bands, and one work-item per band runs that loop over its
     rows with an active edge table (edges join on the row they start and leave on the row
     they end, steps 4-5 and 9), so each row only touches the edges that cross it; it sorts
     the row's crossings (insertion sort on the previous row's order) and fills the spans

@@ -53,7 +53,7 @@ def _channel_values(name, value, channels, dtype, *, representable):
 
 
 def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.0, ctx=None):
-    """Fill the region connected to a seed pixel (the digest's "fill from a starting point").
+    """Fill the region connected to a seed pixel (the lecture notes' "fill from a starting point").
 
     Parameters
     ----------
@@ -73,7 +73,7 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
         is within ``tolerance`` of the seed's value (inclusive; NaN never matches). A value:
         boundary-defined region, every pixel connected to the seed without crossing a
         boundary pixel (every channel within ``tolerance`` of ``boundary``) or a pixel that
-        already has the fill value, as in the digest's stack algorithm; inner boundaries are
+        already has the fill value, as in the lecture notes' stack algorithm; inner boundaries are
         not crossed.
     tolerance : float or None
         Non-negative, finite, in the image's units; None (as in scikit-image) means 0, an
@@ -97,7 +97,7 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
 
     Notes
     -----
-    Kernels in ``kernels/raster/seedfill.cl`` (digest section 1.2): connected-component
+    Kernels in ``kernels/raster/seedfill.cl`` (docs/lectures.md, Seed fill): connected-component
     labelling of the pixels the fill may enter, in three passes whatever the region's shape
     (runs along each row; a lock-free union-find of the runs that touch across rows; the
     seed's component painted), so a spiral or a maze costs no more passes than a square
@@ -106,10 +106,10 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
     ``connectivity=1`` (4) or ``2`` (8) and the same tolerance on single-channel images
     (float bounds ``seed -+ tolerance`` are rounded to the image's float type, as there;
     for integer images the bounds are rounded inwards, where skimage truncates a
-    fractional bound toward zero); boundary-defined ones equal the digest's stack
+    fractional bound toward zero); boundary-defined ones equal the lecture notes' stack
     algorithm. 8-connected fills leak through
-    diagonal gaps in a boundary that 4-connected fills respect (digest 1.2). Comparisons are
-    in double where the device has fp64: integers up to 2^53 compare exactly.
+    diagonal gaps in a boundary that 4-connected fills respect (docs/lectures.md, Seed fill).
+    Comparisons are in double where the device has fp64: integers up to 2^53 compare exactly.
 
     Examples
     --------

@@ -57,8 +57,9 @@ def fill_triangles(shape, vertices, triangles, values, *, out=None, ctx=None):
 
     Notes
     -----
-    Kernel ``triangle_gouraud_spans`` in ``kernels/raster/triangles.cl``: the scanline fill
-    of digest section 1.1 with the Gouraud interpolation of section 2.4, values interpolated
+    Kernel ``triangle_gouraud_spans`` in ``kernels/raster/triangles.cl``: the lecture notes'
+    scanline fill with their Gouraud interpolation (docs/lectures.md, Filling and Gouraud
+    shading), values interpolated
     along each edge at the row's crossing and then along the span, which over a triangle is
     the barycentric interpolation of the vertex values. A pixel belongs to a triangle when
     its centre does under the top-left rule of :func:`fill_polygon` (the same crossings), so
