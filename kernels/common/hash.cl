@@ -1,4 +1,4 @@
-// common/hash.cl -- the integer hash behind every lattice value (DESIGN decision 2).
+// common/hash.cl -- the integer hash behind every lattice value.
 //
 // Unsigned 32-bit arithmetic only (defined modulo 2^32, no tables), so one seed gives the same
 // lattice on every device and in the NumPy reference. Definition: docs/noise_spec.md section 2.

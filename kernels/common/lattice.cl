@@ -4,9 +4,9 @@
 // the promised 1e9), cell = floor(p) modulo 2^32 (or modulo the tile period P), f = p -
 // floor(p) in [0, 1].
 //
-// Precision (DESIGN decision 3): the split happens in coord_t (double on fp64 devices) and
-// only the fraction is rounded to real_t, so a lattice position of 1e9 keeps as many fraction
-// bits as one near the origin.
+// Precision (a tested promise: noise far from the origin is as accurate as near it): the split
+// happens in coord_t (double on fp64 devices) and only the fraction is rounded to real_t, so a
+// lattice position of 1e9 keeps as many fraction bits as one near the origin.
 //
 // Speed: PoCL's floor() and fabs() are out-of-line library calls that run at a fraction of the
 // vector rate. Where the compiler has clang's __builtin_elementwise_floor (PoCL's does), the

@@ -1,12 +1,13 @@
 // common/types.cl -- the vector types every texlib field kernel is written in.
 //
 // texlib kernels evaluate TL_W pixels per work-item with explicit OpenCL vector types:
-// PoCL's implicit vectoriser does not vectorise noise code (see shared POCL_NOTES), so the
+// PoCL's implicit vectoriser does not vectorise noise code (across work-items), so the
 // device functions take and return vectors. The program that includes this file defines:
 //   TL_W             pixels per work-item: 1, 2, 4, 8 or 16 (1 on most GPUs)
 //   TL_REAL_DOUBLE   1: field values are double (precision="float64"); 0: float
 //   TL_COORD_DOUBLE  1: coordinates and lattice positions are double (fp64 devices), so a
-//                    lattice position of 1e9 keeps its fraction (DESIGN decision 3); 0: float
+//                    lattice position of 1e9 keeps its fraction (noise far from the origin
+//                    is as accurate as near it); 0: float
 //   TL_FAST          1: native_* transcendental functions (precision="fast")
 // Names: realv/real_t are field values, coordv/coord_t coordinates, uintv hashes; rmaskv is
 // the integer vector that comparisons of realv yield (what a vector ?: condition wants).

@@ -1,8 +1,9 @@
-// field/texture.cl -- bilinear image lookup inside the field graph (digest section 3).
+// field/texture.cl -- bilinear image lookup inside the field graph (docs/lectures.md,
+// Resampling).
 //
 // An image of rows x cols x channels float32 samples (row-major, channels interleaved) is
 // sampled at texture coordinates (u, v), pixel (r, c) having its centre at
-// ((c + 0.5) / cols, (r + 0.5) / rows) as in every texlib render, by the digest's formula
+// ((c + 0.5) / cols, (r + 0.5) / rows) as in every texlib render, by the lecture notes' formula
 //   T(a, b) = (1-dx)(1-dy) T[i,j] + dx(1-dy) T[i+1,j] + (1-dx) dy T[i,j+1] + dx dy T[i+1,j+1]
 // with a = u cols - 0.5, b = v rows - 0.5 and the border mode of common/border.cl. The tap is
 // resample/bilinear.cl's (shared with sample_bilinear and resize_bilinear): it splits a and b

@@ -1,5 +1,6 @@
-// filter/convolve.cl -- separable correlation: gaussian and box (averaging) filters, digest
-// section 3 ("filtering (smoothing, blur, ... averaging)" as a source of procedural textures).
+// filter/convolve.cl -- separable correlation: gaussian and box (averaging) filters, the
+// lecture notes' smoothing, blur and averaging as sources of procedural textures
+// (docs/lectures.md, Filtering).
 //
 // Output pixel (r, c) of a plane is
 //     mid(y, x)  = sum_k wy[k] * in(y - ry0 + k, x)        k in [0, ny)   (axis 0 first)

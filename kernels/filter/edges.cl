@@ -1,4 +1,4 @@
-// filter/edges.cl -- edge detection (digest section 3: "filtering (... edge detection ...)"):
+// filter/edges.cl -- edge detection (the lecture notes' filtering, docs/lectures.md, Filtering):
 // Sobel derivatives and magnitude, and the 5-point Laplacian, as scipy.ndimage defines them.
 //
 //   sobel axis 0: d(y, x) = in(y + 1, x) - in(y - 1, x); out = 2 d(y, x) + (d(y, x+1) + d(y, x-1))

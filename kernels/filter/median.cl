@@ -4,7 +4,8 @@
 // back), and the result is the element of rank (ky * kx) / 2 (0-based) of the sorted window,
 // i.e. the upper median for an even count: always one of the inputs. Borders: `mode`
 // (common/border.cl). A window holding a NaN gives NaN (scipy's result is then undefined).
-// Digest section 3: filtering (smoothing) as a source of procedural textures.
+// The lecture notes' filtering (smoothing) as a source of procedural textures
+// (docs/lectures.md, Filtering).
 //
 // Algorithm: each work-item takes TL_W adjacent outputs as vectors, and keeps, per lane, the
 // m + 1 smallest values seen so far (m = n / 2) in a sorted list: each new window value is

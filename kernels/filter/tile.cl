@@ -1,6 +1,6 @@
 // filter/tile.cl -- vector loads/stores and tile staging shared by the filter kernels.
 //
-// The materialising filters of digest section 3 (smoothing, blur, edge detection, averaging)
+// The materialising filters (the lecture notes' smoothing, blur, edge detection, averaging)
 // read each input pixel many times (2r + 1 taps per pass). Every filter kernel therefore
 // stages the input tile it needs, halo included, into local memory once: tl_filter_stage
 // applies the border mode there, and only there, so the inner loops are branch-free and

@@ -1,5 +1,6 @@
-// noise/gradient.cl -- improved Perlin gradient noise in 2D and 3D (digest section 3:
-// "10x10 Gradient (Perlin)", and the "noise(5x, 5y)" of the formula panels).
+// noise/gradient.cl -- improved Perlin gradient noise in 2D and 3D (Perlin 2002, "Improving
+// Noise"; the lecture notes' "10x10 Gradient (Perlin)" panel and the "noise(5x, 5y)" of their
+// formula panels, docs/lectures.md, Noise and Formula panels).
 //
 // Definition: docs/noise_spec.md section 4. Inputs are lattice positions (scale * at) in
 // coord_t; the split into cell and fraction is common/lattice.cl. Corner gradients come from

@@ -1,5 +1,5 @@
-// noise/value.cl -- value noise: hashed lattice values, interpolated (digest section 3:
-// "10x10 Bilinear", "10x10 Bicubic").
+// noise/value.cl -- value noise: hashed lattice values, interpolated (the lecture notes'
+// "10x10 Bilinear" and "10x10 Bicubic" panels, docs/lectures.md, Noise).
 //
 // Definition: docs/noise_spec.md section 5. Lattice value val(h) = (h >> 8) 2^-23 - 1 in
 // [-1, 1).

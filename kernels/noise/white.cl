@@ -1,6 +1,7 @@
-// noise/white.cl -- white noise: one uniform value per lattice cell (digest section 3:
-// "Pure noise"). Definition: docs/noise_spec.md section 6: (hash >> 8) 2^-24 in [0, 1),
-// constant inside a cell; with scale equal to the render's side, one value per pixel.
+// noise/white.cl -- white noise: one uniform value per lattice cell (the lecture notes'
+// "Pure noise" panel, docs/lectures.md, Noise). Definition: docs/noise_spec.md section 6:
+// (hash >> 8) 2^-24 in [0, 1), constant inside a cell; with scale equal to the render's side,
+// one value per pixel.
 
 #include "common/hash.cl"
 #include "common/lattice.cl"

@@ -1,10 +1,11 @@
 // raster/common.cl -- shared pieces of the raster kernels (scanline fill, triangles, seed fill).
 //
-// Digest section 1 ("Filling"). Everything here is integer bookkeeping or plain arithmetic:
+// The lecture notes' filling (docs/lectures.md, Filling). Everything here is integer
+// bookkeeping or plain arithmetic:
 //   * the real type `rreal` of geometry (double where the device has fp64, else float; the
 //     host passes TL_RASTER_FP64 and stores its arrays in the matching NumPy dtype),
-//   * the active edge table of a band of rows (digest section 1.1, steps 4-5 and 9) that the
-//     scanline and triangle kernels share,
+//   * the active edge table of a band of rows (docs/lectures.md, Filling, steps 4-5 and 9)
+//     that the scanline and triangle kernels share,
 //   * an in-place sort of (key, id) pairs, O(n) on nearly sorted input, O(n log n) worst.
 // FP contraction is off so that a*b + c rounds exactly like the float64 NumPy reference.
 
@@ -79,9 +80,9 @@ inline void tl_raster_sort_pairs(__global int* key, __global int* id, int n, int
     }
 }
 
-// The active edge table (digest 1.1, steps 4-5 and 9) of one band of rows. Items (edges,
-// pieces or triangles) are numbered in the order of the table, sorted by their first row;
-// item e covers rows [range[e].x, range[e].y); the items that start on row r are
+// The active edge table (docs/lectures.md, Filling, steps 4-5 and 9) of one band of rows.
+// Items (edges, pieces or triangles) are numbered in the order of the table, sorted by their
+// first row; item e covers rows [range[e].x, range[e].y); the items that start on row r are
 // row_start[r] .. row_start[r + 1] - 1. A band starts from the items active on its first
 // row that began above it (init list, built on the host); aet_advance then moves it to row r:
 // it drops the items that ended (keeping the order of the rest and of their keys) and

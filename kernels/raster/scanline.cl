@@ -1,14 +1,15 @@
 // raster/scanline.cl -- span-parallel scanline polygon fill: binary and exact-area coverage.
 //
-// Digest section 1.1 ("ordered fill") in parallel form. The host builds the edge table (every
-// non-horizontal edge once, oriented top to bottom with its direction d = +1 when the contour
-// runs down, -1 when it runs up) sorted by Y. The rows are cut into bands; one work-item per
-// band runs the digest's algorithm over its rows: it keeps the active edge table (steps 4-5:
-// edges added on the row they start, step 9: dropped on the row they end; a band starts from
-// the edges already active on its first row), computes the crossings of the active edges
-// only, sorts them (insertion sort on the previous row's order: O(n) per row unless the order
-// changes much, heapsort then) and fills the spans (step 7). No edge is ever tested against a
-// row it does not cross, and no atomics are used: the result is deterministic.
+// The lecture notes' "ordered fill" (docs/lectures.md, Filling, steps 1-9) in parallel form.
+// The host builds the edge table (every non-horizontal edge once, oriented top to bottom with
+// its direction d = +1 when the contour runs down, -1 when it runs up) sorted by Y. The rows
+// are cut into bands; one work-item per band runs that algorithm over its rows: it keeps the
+// active edge table (steps 4-5: edges added on the row they start, step 9: dropped on the row
+// they end; a band starts from the edges already active on its first row), computes the
+// crossings of the active edges only, sorts them (insertion sort on the previous row's order:
+// O(n) per row unless the order changes much, heapsort then) and fills the spans (step 7). No
+// edge is ever tested against a row it does not cross, and no atomics are used: the result is
+// deterministic.
 //
 // Pixel (r, c) covers [c, c+1) x [r, r+1); its centre is (c + 0.5, r + 0.5).
 //
@@ -16,16 +17,16 @@
 // sy = r + 0.5. An edge (xt, yt) -> (xb, yb) crosses it when yt <= sy < yb (half-open: a
 // centre on a vertex belongs to the edge below it), at
 //     x = xt + (xb - xt) * ((sy - yt) / (yb - yt))
-// the digest's edge coherence x[i+1] = x[i] + 1/k evaluated from the edge's top, so no error
-// accumulates along the edge, in this exact form and order (FP contraction off) so that an
-// edge shared by two polygons gives the same x in both. The crossing becomes the first column whose centre is
-// at or right of it, k = ceil(x - 0.5): the pixel centres c + 0.5 >= x are right of it. The
-// winding number of pixel c is the sum of d over crossings with k <= c, and the pixel is
-// inside when it is non-zero (nonzero rule) or odd (even-odd rule). Together this is the
-// top-left rule: a centre exactly on a left or top edge is inside, on a right or bottom edge
-// outside, so polygons sharing an edge own each pixel on it exactly once. Horizontal edges
-// never enter the table (digest step 6): the centres on them are decided by the half-open
-// rule of the edges they join.
+// the lecture notes' edge coherence x[i+1] = x[i] + 1/k evaluated from the edge's top, so no
+// error accumulates along the edge, in this exact form and order (FP contraction off) so that
+// an edge shared by two polygons gives the same x in both. The crossing becomes the first
+// column whose centre is at or right of it, k = ceil(x - 0.5): the pixel centres c + 0.5 >= x
+// are right of it. The winding number of pixel c is the sum of d over crossings with k <= c,
+// and the pixel is inside when it is non-zero (nonzero rule) or odd (even-odd rule). Together
+// this is the top-left rule: a centre exactly on a left or top edge is inside, on a right or
+// bottom edge outside, so polygons sharing an edge own each pixel on it exactly once.
+// Horizontal edges never enter the table (step 6): the centres on them are decided by the
+// half-open rule of the edges they join.
 //
 // Coverage mode (scanline_cover_spans): the value of pixel (r, c) is
 // the exact area of ([c, c+1) x [r, r+1)) intersected with the filled region {rule(w) != 0},

@@ -1,17 +1,17 @@
 // raster/seedfill.cl -- seed fill ("fill from a starting point") by connected-component
 // labelling.
 //
-// Digest section 1.2. The region is the connected component, under 4- or 8-connectivity, of
-// the seed in the set of "passable" pixels:
+// The lecture notes' seed fill (docs/lectures.md, Seed fill). The region is the connected
+// component, under 4- or 8-connectivity, of the seed in the set of "passable" pixels:
 //   interior-defined (TL_BOUNDARY 0): pixels whose every channel lies in [lo_k, hi_k], the
 //       seed's value minus / plus the tolerance (a whole-pixel, inclusive test; NaN fails it);
 //   boundary-defined (TL_BOUNDARY 1): pixels that are neither boundary pixels (every channel
 //       in [lo_k, hi_k] around the boundary value) nor already painted (every channel equal
-//       to the fill value): exactly the pixels the digest's stack algorithm pushes. Inner
+//       to the fill value): exactly the pixels the notes' stack algorithm pushes. Inner
 //       boundaries are never crossed.
 // The seed itself is always in the region (the stack algorithm paints it first).
 //
-// The digest's stack algorithm is sequential, and the parallel alternative of propagating a
+// The notes' stack algorithm is sequential, and the parallel alternative of propagating a
 // flag one pixel per pass needs as many passes as the region is long (a spiral or a maze of
 // N pixels needs O(N)). Instead a constant number of passes labels the components with a
 // union-find forest over pixel indices (label[i] = parent, -1 for pixels the fill cannot

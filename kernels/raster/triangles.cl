@@ -1,13 +1,13 @@
 // raster/triangles.cl -- triangles with per-vertex values, Gouraud-interpolated.
 //
-// Digest section 2.4 (Gouraud shading) on the scanline fill of section 1.1: the value at the
-// crossing of sample row sy = r + 0.5 with an edge from its top vertex V_t to its bottom
-// vertex V_b is interpolated along the edge,
+// The lecture notes' Gouraud interpolation on their scanline fill (docs/lectures.md, Gouraud
+// shading and Filling): the value at the crossing of sample row sy = r + 0.5 with an edge
+// from its top vertex V_t to its bottom vertex V_b is interpolated along the edge,
 //     u = (sy - yt) / (yb - yt),   x = xt + (xb - xt) * u,   I = (1 - u) I_t + u I_b
-// (the digest's I_U = (1-u) I_V4 + u I_V1), and along the span between the left and right
+// (the notes' I_U = (1 - u) I_A + u I_B), and along the span between the left and right
 // crossings (xl, I_l), (xr, I_r) at each pixel centre cx = c + 0.5,
 //     v = (cx - xl) / (xr - xl),   I = (1 - v) I_l + v I_r
-// (the digest's I_V = (1-v) I_V1 + v I_V2). Over a triangle this is the linear
+// (the notes' I_W = (1 - v) I_U + v I_V). Over a triangle this is the linear
 // (barycentric) interpolation of the vertex values.
 //
 // Ownership is the binary fill's top-left rule (see raster/scanline.cl): a pixel belongs to a

@@ -1,5 +1,5 @@
-// resample/bilinear.cl -- bilinear texture lookup and separable resizing (digest section 3,
-// "Resampling": abstract vs pixel texture coordinates and bilinear interpolation
+// resample/bilinear.cl -- bilinear texture lookup and separable resizing (docs/lectures.md,
+// Resampling: abstract vs pixel texture coordinates and the lecture notes' bilinear formula
 //     T(a, b) = (1-dx)(1-dy) T[i,j] + dx(1-dy) T[i+1,j] + (1-dx) dy T[i,j+1] + dx dy T[i+1,j+1]).
 //
 // Coordinates: texture coordinates (u, v), u to the right (columns), v down (rows), the unit
@@ -41,7 +41,7 @@ inline int _tl_bilinear_index(const long k, const int n, const int mode)
 
 // ---- public device functions --------------------------------------------------------------
 
-// Bilinear lookup of one channel at texture coordinates (u, v), by the digest's formula.
+// Bilinear lookup of one channel at texture coordinates (u, v), by the lecture notes' formula.
 //   img           pixel (r, c) of the channel at img[r * row_stride + c * pixel_stride]
 //                 (interleaved channels: pixel_stride = channels, img offset by the channel)
 //   rows, cols    image size, >= 1
@@ -118,7 +118,7 @@ __kernel void sample_points(__global float *out, const int n, __global const coo
 // Bilinear resize by per-axis tables: output (r, c) of plane get_global_id(2) is
 //     h_k = in(y_k, x0[c]) + (in(y_k, x1[c]) - in(y_k, x0[c])) fx[c]     k = 0, 1
 //     out = h_0 + (h_1 - h_0) fy[r]                with y_0 = y0[r], y_1 = y1[r]
-// i.e. the digest's formula with the horizontal interpolation first, each lerp one fused
+// i.e. the lecture notes' formula with the horizontal interpolation first, each lerp one fused
 // multiply-add: the order OpenCV's INTER_LINEAR uses for float images, so the results are
 // equal to cv2.resize bit for bit (measured). Index -1 reads cval (constant mode). The host
 // builds the tables (texlib/resample.py linear_weights: half-pixel centres) and pads the

@@ -1,6 +1,7 @@
 // resample/mip.cl -- exact 2x2 area averages: the mip level of an even-sized image, and
 // every exact 2x downscale (bilinear with half-pixel centres samples the middle of each 2x2
-// block with weights 1/2, 1/2: the same number). Digest section 3 (resampling textures).
+// block with weights 1/2, 1/2: the same number). The lecture notes' resampling of textures
+// (docs/lectures.md, Resampling).
 //
 //     out(r, c) = ((in(2r, 2c) + in(2r, 2c+1)) + (in(2r+1, 2c) + in(2r+1, 2c+1))) / 4
 //

@@ -1,7 +1,9 @@
 // voronoi/cells.cl -- Voronoi (Worley) cell textures, exact at every jitter.
 //
-// Digest section 3: a Voronoi cell is V_i = {p : rho(p, P_i) = min_k rho(p, P_k)} for a metric
-// rho. Sites: one per lattice cell (i, j), at (i + ox, j + oy) with o = 0.5 + jitter (u - 0.5),
+// The lecture notes' Voronoi diagram (docs/lectures.md, Voronoi diagrams): a cell is
+// V_i = {p : rho(p, P_i) = min_k rho(p, P_k)} for a metric rho; Worley's cellular texture
+// (Worley 1996, "A Cellular Texture Basis Function") puts the sites on a lattice. Sites: one
+// per lattice cell (i, j), at (i + ox, j + oy) with o = 0.5 + jitter (u - 0.5),
 // u, v = the low and high 16 bits of hash2(i, j, seed) / 65536 (docs/noise_spec.md section 8).
 // Distances are in lattice-cell units; metrics: euclidean, manhattan, chebyshev, minkowski(e).
 //

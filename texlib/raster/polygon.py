@@ -248,13 +248,13 @@ def fill_polygon(
     -----
     Kernels ``scanline_fill_spans`` and ``scanline_cover_spans`` in
     ``kernels/raster/scanline.cl``: the lecture notes' "ordered fill" (docs/lectures.md,
-    Filling; the step numbers are its) in parallel form:
-    the edge table is built on the host, sorted by Y, without horizontal edges (step 6);
-    the rows are cut into bands, and one work-item per band runs that loop over its
-    rows with an active edge table (edges join on the row they start and leave on the row
-    they end, steps 4-5 and 9), so each row only touches the edges that cross it; it sorts
-    the row's crossings (insertion sort on the previous row's order) and fills the spans
-    (step 7). Binary crossings sit at ``x = xt + (xb - xt) * ((y - yt) / (yb - yt))`` for
+    Filling, steps 1-9) in parallel form: the edge table is built on the host, sorted by Y,
+    without horizontal edges (step 6); the rows are cut into bands, and one work-item per
+    band runs that loop over its rows with an active edge table (edges join on the row they
+    start and leave on the row they end, steps 4-5 and 9), so each row only touches the
+    edges that cross it; it sorts the row's crossings (insertion sort on the previous row's
+    order) and fills the spans (step 7). Binary crossings sit at
+    ``x = xt + (xb - xt) * ((y - yt) / (yb - yt))`` for
     the row's sample ``y = r + 0.5`` and cover the pixels from ``ceil(x - 0.5)``. The
     coverage mode sweeps each row strip between piece ends and crossings, so overlapping and
     self-intersecting contours follow ``rule`` exactly, and integrates every piece's covered
