@@ -1,6 +1,6 @@
 """Bands
 
-The digest's first formula panel: f(x, y) = (1 + sin(50 x)) / 2.
+The lecture notes' first formula panel: f(x, y) = (1 + sin(50 x)) / 2.
 """
 
 import texlib as tl

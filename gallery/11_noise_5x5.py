@@ -1,6 +1,6 @@
 """noise(5x, 5y)
 
-The digest's second formula panel: f(x, y) = noise(5x, 5y), Perlin noise over a 5 by 5
+The lecture notes' second formula panel: f(x, y) = noise(5x, 5y), Perlin noise over a 5 by 5
 lattice, mapped from [-1, 1] to [0, 1].
 """
 

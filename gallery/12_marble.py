@@ -1,7 +1,7 @@
 """Marble
 
-The digest's marble: f(x, y) = (1 + sin(50 ((x + noise(5x, 5y)) / 2))) / 2, bands whose
-phase the noise bends.
+The lecture notes' marble: f(x, y) = (1 + sin(50 ((x + noise(5x, 5y)) / 2))) / 2, bands
+whose phase the noise bends.
 """
 
 import texlib as tl
