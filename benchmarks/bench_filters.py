@@ -1,6 +1,6 @@
 """Filters and resampling against OpenCV, scipy.ndimage, scikit-image and pyvips, same run.
 
-Workloads (issue 5): gaussian sigma=3, box 5 and Sobel magnitude on 2048x2048 float32;
+Workloads: gaussian sigma=3, box 5 and Sobel magnitude on 2048x2048 float32;
 resize 2048 -> 1024 and 2048 -> 4096; the mip chain of a 4096x4096 float32 image. Every
 library computes into a new array; Msamples/s = output pixels per second (the mip chain
 counts levels 1..12), the median of ``repeats`` timed calls after a warm-up call. Each peer
@@ -13,9 +13,8 @@ sees the same machine too (this shared VM drifts up to 2x within a minute).
 (scipy.ndimage in float64 for the filters, in the row's mode; the half-pixel bilinear or
 exact area formula for resampling, level 1 for the mip chain; "-" where a peer defines the
 operation differently, e.g. pyvips' Gaussian radius or skimage's Sobel scaling). The ratio
-column is against the workload's first OpenCV row at OpenCV's default thread count (the bar
-named in the issue); texlib runs on PoCL with all cores. ``wrap`` rows show texlib's speed
-in the mode OpenCV refuses.
+column is against the workload's first OpenCV row at OpenCV's default thread count; texlib
+runs on PoCL with all cores. ``wrap`` rows show texlib's speed in the mode OpenCV refuses.
 
 Run ``python benchmarks/bench_filters.py [--repeats N]``; it prints a Markdown table.
 """
@@ -149,7 +148,8 @@ def workloads():
             return chain
 
         mips["cv2 INTER_AREA chain"] = cv2_mips
-        # the issue's bar is OpenCV on one thread: the same calls with cv2.setNumThreads(1)
+        # the project's bar for filters is OpenCV on one thread: the same calls with
+        # cv2.setNumThreads(1)
         for table in (gauss, box, sob, down, up, mips):
             label = next(label for label in table if label.startswith("cv2"))
             table[f"{label} {ONE_THREAD}"] = _one_thread(table[label])

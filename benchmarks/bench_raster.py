@@ -1,5 +1,5 @@
 """Raster benchmarks: texlib's scanline polygon fill and seed fill against scikit-image and
-OpenCV, in the same run (issue 4).
+OpenCV, in the same run.
 
 Workloads:
 
@@ -9,7 +9,8 @@ Workloads:
   each binary and anti-aliased (AA). texlib fills with ``rule="evenodd"`` (OpenCV's rule);
   ``cv2.fillPoly`` gets the vertices shifted by half a pixel (its pixel centres are integers)
   in 24.8 fixed point (``shift=8``), ``LINE_8`` for binary and ``LINE_AA`` for AA (OpenCV's
-  AA is not area-exact, see the research notes); ``skimage.draw.polygon`` (binary only) gets
+  AA is not area-exact: it draws a filtered anti-aliased outline over the spans);
+  ``skimage.draw.polygon`` (binary only) gets
   the same half-pixel shift, one call per polygon (it has no batched form) and one repeat on
   the star (it tests every pixel against every edge: tens of seconds).
 - ``maze`` and ``spiral``: seed fill of a 2048x2048 float32 image (corridors 0, walls 1; a

@@ -60,7 +60,7 @@ def _positions(shape, region):
 
 
 def workloads():
-    """The benchmark workloads (the issue's list plus value-noise interpolations)."""
+    """The benchmark workloads (the project's list plus value-noise interpolations)."""
     x, y = tl.coords()
     z = peers.PLANE_Z / SCALE
     oct_kw = {"octaves": peers.OCTAVES, "lacunarity": peers.LACUNARITY, "gain": peers.GAIN}

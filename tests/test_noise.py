@@ -172,7 +172,7 @@ def test_turbulence_and_ridged_with_one_octave_are_abs_and_one_minus_abs():
     assert_allclose(tl.ridged(base, octaves=1).render((31, 29)), 1 - np.abs(n), atol=1e-7)
 
 
-# ---- huge coordinates (DESIGN decision 3) ----------------------------------------------------
+# ---- huge coordinates: as accurate far from the origin as near it ----------------------------
 
 
 @pytest.mark.parametrize("offset", [0.0, 1e4, 1e7, 1e8, -1e8])

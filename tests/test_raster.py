@@ -1,4 +1,4 @@
-"""Raster fills against scikit-image, the float64 reference, and the digest's hard cases."""
+"""Raster fills against scikit-image, the float64 reference, and the lecture notes' hard cases."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from texlib.raster import fill_polygon, fill_triangles, seed_fill
 # Coverage (float32) against the float64 exact-area reference: the measured maximum over the
 # random polygons below is 3.6e-8 (float32 rounding of values <= 1); 1e-6 leaves headroom.
 ATOL_COVER = 1e-6
-# Sum of the coverage against the polygon's area: the issue's bound (measured < 1e-6).
+# Sum of the coverage against the polygon's area: the project's bound (measured < 1e-6).
 RTOL_AREA = 1e-4
 # Gouraud values (float32) against the float64 barycentric reference, values in [0, 1]:
 # measured 6e-8.
@@ -606,7 +606,8 @@ def test_boundary_fill_matches_the_digest_stack_algorithm(connectivity, channels
 
 
 def test_eight_connected_fill_leaks_through_a_diagonal_gap():
-    # the digest's warning: a boundary that is 8-connected but has a diagonal gap
+    # the lecture notes' warning (docs/lectures.md, Seed fill): a boundary that is 8-connected
+    # but has a diagonal gap
     img = np.zeros((9, 9), np.uint8)
     ring = [
         (2, 2),

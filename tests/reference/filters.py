@@ -4,7 +4,8 @@ Border modes are defined here independently of texlib, through ``numpy.pad`` (wh
 differ: scipy's ``reflect`` is numpy's ``symmetric``, scipy's ``mirror`` numpy's
 ``reflect``, ``nearest`` is ``edge``). The filters are scipy.ndimage applied channel by
 channel in float64 (texlib promises scipy's results); resampling is written from the
-formulas (half-pixel centres, the digest's bilinear formula, exact area averages).
+formulas (half-pixel centres, the lecture notes' bilinear formula of docs/lectures.md,
+Resampling, exact area averages).
 """
 
 from __future__ import annotations
@@ -95,7 +96,7 @@ def reach(mask, taps, mode):
 
 
 def bilinear(image, u, v, mode, cval=0.0):
-    """The digest's bilinear formula at texture coordinates (u, v), float64.
+    """The lecture notes' bilinear formula at texture coordinates (u, v), float64.
 
     a = u cols - 1/2, i = floor(a), dx = a - i (b, j, dy from v and rows);
     T(a, b) = (1-dx)(1-dy) T[i,j] + dx(1-dy) T[i+1,j] + (1-dx) dy T[i,j+1] + dx dy T[i+1,j+1]
@@ -144,7 +145,7 @@ def area_resize(image, shape):
 
 
 def linear_resize(image, shape, mode="nearest", cval=0.0):
-    """Bilinear resize with half-pixel centres, float64: output (r, c) is the digest formula
+    """Bilinear resize with half-pixel centres, float64: output (r, c) is the bilinear formula
     at texture coordinates ((c + 0.5)/out_cols, (r + 0.5)/out_rows); "nearest" clamps the
     sample position into [first centre, last centre] (OpenCV/skimage "edge")."""
     image = np.asarray(image, np.float64)

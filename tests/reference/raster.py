@@ -1,9 +1,10 @@
-"""Float64 NumPy reference of texlib's raster fills, written from the digest's section 1.
+"""Float64 NumPy reference of texlib's raster fills, written from the lecture notes' filling.
 
 Independent of the kernels' algorithms: the binary fill tests every pixel centre against every
 edge (no scanline structure), coverage comes from Sutherland-Hodgman polygon clipping against
-each pixel's square, triangles from barycentric coordinates, and the seed fill is the digest's
-stack algorithm. Slow, clear and exact to float64 rounding; meant for small canvases.
+each pixel's square, triangles from barycentric coordinates, and the seed fill is the lecture
+notes' stack algorithm (docs/lectures.md, Filling and Seed fill). Slow, clear and exact to
+float64 rounding; meant for small canvases.
 
 Conventions (as in ``texlib.raster``): pixel ``(r, c)`` covers ``[c, c+1) x [r, r+1)`` and its
 centre is ``(c + 0.5, r + 0.5)``; vertices are ``(x, y)``.
@@ -268,11 +269,11 @@ def gouraud_triangles(shape, vertices, triangles, values):
 
 
 # ------------------------------------------------------------------------------------------
-# Seed fill: the digest's stack algorithm
+# Seed fill: the lecture notes' stack algorithm
 
 
 def seed_fill_stack(image, seed, value, *, boundary=None, connectivity=4, tolerance=0.0):
-    """The digest's iterative seed fill on a copy of ``image`` (2-D, or 3-D with channels).
+    """The lecture notes' iterative seed fill on a copy of ``image`` (2-D, or 3-D with channels).
 
     Boundary-defined (``boundary`` given): push the seed; while the stack is not empty, pop a
     pixel and paint it; push every neighbour (right, up, left, down; then the diagonals for
