@@ -235,7 +235,8 @@ inline int _tl_known_uniform(coordv p)
 }
 
 // 1 when every lane of h has lane 0's value: a compare into a mask register and one test of
-// it where the compiler has __builtin_reduce_and (the OR tree cost fbm 10-15%).
+// it where the compiler has __builtin_reduce_and (an OR tree of the lanes made fractals
+// slower; measured: docs/performance.md).
 inline int tl_lanes_equal(uintv h)
 {
 #if TL_W == 1

@@ -1,9 +1,9 @@
 // common/powpos.cl -- x^e for x >= 0, written out so that it vectorises.
 //
-// PoCL compiles pow() as an out-of-line call per lane: Minkowski Voronoi (two pow per site
-// visited) ran at 4-8 Msamples/s against 135 for the Euclidean metric, and runs at 13-28
-// with this (1024^2, exponents 0.5 and 3). tl_pow_pos computes exp2(e log2 x) inline in the
-// field's vector type:
+// PoCL compiles pow() as an out-of-line call per lane, which made Minkowski Voronoi (two pow
+// per site visited) far slower than the Euclidean metric; this inline version is much faster
+// (measured: docs/performance.md). tl_pow_pos computes exp2(e log2 x) inline in the field's
+// vector type:
 //   log2 x = k + log2 m with x = 2^k m, m in [sqrt(1/2), sqrt(2)), and
 //   log2 m = (2 / ln 2) atanh(z), z = (m - 1) / (m + 1), |z| < 0.172, by its series to z^9
 //   (the next term is below 1e-9 of the sum);

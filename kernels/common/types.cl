@@ -17,7 +17,8 @@
 #endif
 
 // Public device functions are forced inline: PoCL's inliner gives up on the larger noise
-// functions, and a call that passes 16-wide vectors through memory costs up to 1.6x.
+// functions, and a call that passes 16-wide vectors through memory is slow (measured:
+// docs/performance.md).
 #define TL_INLINE inline __attribute__((always_inline))
 
 #define TL_CAT_(a, b) a##b
@@ -79,9 +80,10 @@ typedef floatv coordv;
 
 // select(a, b, m): b where m is set (the mask's MSB for vectors, non-zero for scalars).
 // Written as the conditional operator, which OpenCL C applies per component to vectors:
-// PoCL compiles its select() builtin as an out-of-line call, which cost 2.5x in the noise
-// kernels, whereas ?: becomes one blend instruction. For the same reason fabs/fmin/fmax of
-// realv/coordv values are written out below instead of calling the builtins.
+// PoCL compiles its select() builtin as an out-of-line call, which made the noise kernels much
+// slower (measured: docs/performance.md), whereas ?: becomes one blend instruction. For
+// the same reason fabs/fmin/fmax of realv/coordv values are written out below instead of
+// calling the builtins.
 #define TL_SELECT(a, b, m) ((m) ? (b) : (a))
 
 // |x| by clearing the sign bit (exactly fabs, including -0 and NaN).

@@ -19,12 +19,10 @@
 // applied only there, then runs the vertical pass (aligned vector loads) into a second
 // local tile and the horizontal pass (unaligned vector loads) from it into the output; the
 // intermediate image never touches global memory. Each work-item computes TL_W adjacent
-// columns with explicit vectors (PoCL does not vectorise across work-items by itself).
-// Measured on the 2-core PoCL machine, sigma = 3 (25 taps) on 2048x2048 float32: about 700
-// Msamples/s for the kernel alone, 470-600 end to end into a new array (its page faults
-// included), 1.0-1.6x cv2.GaussianBlur in the same run, the same in every border mode.
-// Where time goes end to end: ~75% kernel, ~15% first-touch page faults of the new output,
-// the rest launch and map/unmap (~0.2 ms).
+// columns with explicit vectors (PoCL does not vectorise across work-items by itself). So
+// every border mode runs at the same speed, and the kernel itself, not the page faults of a
+// new output or the launch, takes most of the time end to end (measured:
+// docs/performance.md).
 //
 // correlate1d_grid is the fallback for tiles that would not fit in local memory (weights
 // longer than a few thousand taps): one axis per launch, taps read from global memory.

@@ -12,9 +12,9 @@
 #include "common/types.cl"
 #include "common/border.cl"
 
-// Unaligned vector access. PoCL compiles vloadn/vstoren as a per-element sequence (measured:
-// a 25-tap blur ran at 120 Msamples/s with vload16 and 700 with these), whereas a vector
-// type whose alignment is lowered to its element's gives one unaligned vector move.
+// Unaligned vector access. PoCL compiles vloadn/vstoren as a per-element sequence, several
+// times slower in a blur (measured: docs/performance.md), whereas a vector type whose
+// alignment is lowered to its element's gives one unaligned vector move.
 #if TL_W == 1
 #define TL_VLOAD_L(p) (*(p))
 #define TL_VLOAD_G(p) (*(p))

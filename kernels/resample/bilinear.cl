@@ -128,16 +128,16 @@ __kernel void sample_points(__global float *out, const int n, __global const coo
 // column taps and fractions are loaded once, as vectors; down the strip, an input row's
 // horizontal interpolation h is gathered and computed once and reused while consecutive
 // output rows read it (an upscale by 2 gathers each input row once, not four times).
-// Everything stays in vector registers: building the vectors through private arrays cost
-// 4x (measured: 18 ms against 4 ms for 2048^2 -> 4096^2).
+// Everything stays in vector registers: building the vectors through private arrays was
+// several times slower (measured: docs/performance.md).
 //
 // The gathers (2 x TL_W scalar loads per input row) are most of the kernel's time. On
 // AVX-512 (float, TL_W = 16) a strip whose taps all lie in 2 TL_W consecutive input pixels
 // (any upscale, shrinks by less than about 2, away from wrapped or constant edges) reads
 // those with two contiguous vector loads and picks its lanes with the two-source permute
-// vpermi2ps: the 2048^2 -> 4096^2 kernel took 10 ms instead of 18 (measured on PoCL; plain
-// contiguous loads in place of the gathers, a bound, took 9). OpenCL's shuffle2 is no
-// substitute (out of line on PoCL: 47 ms). Other strips and devices gather.
+// vpermi2ps, which brings an upscale close to the speed of plain contiguous loads in place
+// of the gathers (measured: docs/performance.md). OpenCL's shuffle2 is no substitute (out of
+// line on PoCL, slower than the gathers). Other strips and devices gather.
 
 #if TL_W == 1
 #define _TL_GATHER(p, i) ((p)[i])

@@ -13,9 +13,9 @@
 //
 // The kernel streams memory (4 input floats per output, no reuse), so what matters is the
 // launch: a work-item walks `span` vectors along one output row. The host gives CPU devices
-// a whole row per work-item (one work-group per row: a 2048^2 -> 1024^2 kernel took ~15%
-// less time than with 16-wide vectors in work-groups of 16, measured on PoCL) and GPUs one
-// vector (span = 1, a work-item per pixel when TL_W = 1).
+// a whole row per work-item (one work-group per row: on PoCL faster than 16-wide vectors in
+// work-groups of 16; measured: docs/performance.md) and GPUs one vector (span = 1, a
+// work-item per pixel when TL_W = 1).
 
 #include "common/types.cl"
 

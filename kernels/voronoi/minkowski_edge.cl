@@ -38,8 +38,8 @@
 // (tests/reference/voronoi.py), over 1500 random points for each of exponents 1.02, 1.1,
 // 1.2, 1.25, 1.5, 2.5, 6, 20, 32 at jitter 1 and 0.5: max error 2e-6 (float32). Each sweep
 // and refinement above was added for a miss that those runs found (up to 2e-3 cells at
-// exponent 1.1 with the coarse sweep alone). Cost: 0.03 (e = 1.1 or 30) to 0.12 (e = 3) Msamples/s at
-// 256^2, against about 50 for the euclidean edge; pow() dominates (about 1000 per point).
+// exponent 1.1 with the coarse sweep alone). Cost: pow() dominates (about 1000 calls per
+// point), so this edge is far slower than the euclidean one (measured: docs/performance.md).
 
 // rho(v) and its gradient (gx, gy), from M = max |v_i| and r = min / M: rho = M (1 + r^e)^(1/e),
 // d rho / d v_big = (1 + r^e)^(1/e - 1), d rho / d v_small = r^(e-1) (1 + r^e)^(1/e - 1).
