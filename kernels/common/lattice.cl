@@ -4,9 +4,9 @@
 // the promised 1e9), cell = floor(p) modulo 2^32 (or modulo the tile period P), f = p -
 // floor(p) in [0, 1].
 //
-// Precision (DESIGN decision 3): the split happens in coord_t (double on fp64 devices) and
-// only the fraction is rounded to real_t, so a lattice position of 1e9 keeps as many fraction
-// bits as one near the origin.
+// Precision (a tested promise: noise far from the origin is as accurate as near it): the split
+// happens in coord_t (double on fp64 devices) and only the fraction is rounded to real_t, so a
+// lattice position of 1e9 keeps as many fraction bits as one near the origin.
 //
 // Speed: PoCL's floor() and fabs() are out-of-line library calls that run at a fraction of the
 // vector rate. Where the compiler has clang's __builtin_elementwise_floor (PoCL's does), the
@@ -235,7 +235,8 @@ inline int _tl_known_uniform(coordv p)
 }
 
 // 1 when every lane of h has lane 0's value: a compare into a mask register and one test of
-// it where the compiler has __builtin_reduce_and (the OR tree cost fbm 10-15%).
+// it where the compiler has __builtin_reduce_and (an OR tree of the lanes made fractals
+// slower; measured: docs/performance.md).
 inline int tl_lanes_equal(uintv h)
 {
 #if TL_W == 1

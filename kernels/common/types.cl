@@ -1,12 +1,13 @@
 // common/types.cl -- the vector types every texlib field kernel is written in.
 //
 // texlib kernels evaluate TL_W pixels per work-item with explicit OpenCL vector types:
-// PoCL's implicit vectoriser does not vectorise noise code (see shared POCL_NOTES), so the
+// PoCL's implicit vectoriser does not vectorise noise code (across work-items), so the
 // device functions take and return vectors. The program that includes this file defines:
 //   TL_W             pixels per work-item: 1, 2, 4, 8 or 16 (1 on most GPUs)
 //   TL_REAL_DOUBLE   1: field values are double (precision="float64"); 0: float
 //   TL_COORD_DOUBLE  1: coordinates and lattice positions are double (fp64 devices), so a
-//                    lattice position of 1e9 keeps its fraction (DESIGN decision 3); 0: float
+//                    lattice position of 1e9 keeps its fraction (noise far from the origin
+//                    is as accurate as near it); 0: float
 //   TL_FAST          1: native_* transcendental functions (precision="fast")
 // Names: realv/real_t are field values, coordv/coord_t coordinates, uintv hashes; rmaskv is
 // the integer vector that comparisons of realv yield (what a vector ?: condition wants).
@@ -16,7 +17,8 @@
 #endif
 
 // Public device functions are forced inline: PoCL's inliner gives up on the larger noise
-// functions, and a call that passes 16-wide vectors through memory costs up to 1.6x.
+// functions, and a call that passes 16-wide vectors through memory is slow (measured:
+// docs/performance.md).
 #define TL_INLINE inline __attribute__((always_inline))
 
 #define TL_CAT_(a, b) a##b
@@ -78,9 +80,10 @@ typedef floatv coordv;
 
 // select(a, b, m): b where m is set (the mask's MSB for vectors, non-zero for scalars).
 // Written as the conditional operator, which OpenCL C applies per component to vectors:
-// PoCL compiles its select() builtin as an out-of-line call, which cost 2.5x in the noise
-// kernels, whereas ?: becomes one blend instruction. For the same reason fabs/fmin/fmax of
-// realv/coordv values are written out below instead of calling the builtins.
+// PoCL compiles its select() builtin as an out-of-line call, which made the noise kernels much
+// slower (measured: docs/performance.md), whereas ?: becomes one blend instruction. For
+// the same reason fabs/fmin/fmax of realv/coordv values are written out below instead of
+// calling the builtins.
 #define TL_SELECT(a, b, m) ((m) ? (b) : (a))
 
 // |x| by clearing the sign bit (exactly fabs, including -0 and NaN).

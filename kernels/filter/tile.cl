@@ -1,6 +1,6 @@
 // filter/tile.cl -- vector loads/stores and tile staging shared by the filter kernels.
 //
-// The materialising filters of digest section 3 (smoothing, blur, edge detection, averaging)
+// The materialising filters (the lecture notes' smoothing, blur, edge detection, averaging)
 // read each input pixel many times (2r + 1 taps per pass). Every filter kernel therefore
 // stages the input tile it needs, halo included, into local memory once: tl_filter_stage
 // applies the border mode there, and only there, so the inner loops are branch-free and
@@ -12,9 +12,9 @@
 #include "common/types.cl"
 #include "common/border.cl"
 
-// Unaligned vector access. PoCL compiles vloadn/vstoren as a per-element sequence (measured:
-// a 25-tap blur ran at 120 Msamples/s with vload16 and 700 with these), whereas a vector
-// type whose alignment is lowered to its element's gives one unaligned vector move.
+// Unaligned vector access. PoCL compiles vloadn/vstoren as a per-element sequence, several
+// times slower in a blur (measured: docs/performance.md), whereas a vector type whose
+// alignment is lowered to its element's gives one unaligned vector move.
 #if TL_W == 1
 #define TL_VLOAD_L(p) (*(p))
 #define TL_VLOAD_G(p) (*(p))
