@@ -28,7 +28,7 @@
 
 // The sample index in [0, n) that index i (any int) reads under `mode`, or -1 where the mode
 // is TL_BORDER_CONSTANT and i lies outside [0, n) (the caller then uses cval). n >= 1.
-inline int tl_border_index(int i, int n, int mode)
+static inline int tl_border_index(int i, int n, int mode)
 {
     if (i >= 0 && i < n)
         return i;

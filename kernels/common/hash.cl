@@ -17,11 +17,11 @@
 // fold(a) ^ fold(b), so a noise folds each axis's hash terms once (common/lattice.cl, tl_axis)
 // and each corner costs rest(fold(hx) ^ fold(hy)): the same value as mix(hx ^ hy).
 #define _TL_DEFINE_MIX(suffix, type)                                                          \
-    inline type tl_hash_fold##suffix(type h)                                                  \
+    static inline type tl_hash_fold##suffix(type h)                                                  \
     {                                                                                         \
         return h ^ (h >> 16);                                                                 \
     }                                                                                         \
-    inline type tl_hash_rest##suffix(type h)                                                  \
+    static inline type tl_hash_rest##suffix(type h)                                                  \
     {                                                                                         \
         h *= 0x7FEB352Du;                                                                     \
         h ^= h >> 15;                                                                         \
@@ -29,7 +29,7 @@
         h ^= h >> 16;                                                                         \
         return h;                                                                             \
     }                                                                                         \
-    inline type tl_hash_mix##suffix(type h)                                                   \
+    static inline type tl_hash_mix##suffix(type h)                                                   \
     {                                                                                         \
         return tl_hash_rest##suffix(tl_hash_fold##suffix(h));                                 \
     }
@@ -51,11 +51,11 @@ _TL_DEFINE_MIX(v, uintv)
 // Uniform in [0, 1) (unit) and in [-1, 1) (signed): the top 24 bits, exact in float and
 // double. The ...1 forms take one hash (a corner every lane shares) and give the same values.
 #define _TL_DEFINE_VALUES(suffix, type, rtype, convert)                                       \
-    inline rtype tl_hash_unit##suffix(type h)                                                 \
+    static inline rtype tl_hash_unit##suffix(type h)                                                 \
     {                                                                                         \
         return convert(h >> 8) * (real_t)0x1p-24;                                             \
     }                                                                                         \
-    inline rtype tl_hash_signed##suffix(type h)                                               \
+    static inline rtype tl_hash_signed##suffix(type h)                                               \
     {                                                                                         \
         return convert(h >> 8) * (real_t)0x1p-23 - (real_t)1;                                 \
     }

@@ -8,7 +8,7 @@
 // is evaluated from its mirror. This took 2D Perlin's max error from 1.6e-6 to ~3e-7.
 // tl_fade5 takes a vector, tl_fade5_1 one value (a uniform axis: common/lattice.cl).
 #define _TL_DEFINE_FADE5(name, type)                                                          \
-    inline type name(type t)                                                                  \
+    static inline type name(type t)                                                                  \
     {                                                                                         \
         const type s = t > (real_t)0.5 ? (real_t)1 - t : t;                                   \
         const type f = s * s * s * (s * (s * (real_t)6 - (real_t)15) + (real_t)10);           \
@@ -22,14 +22,14 @@ _TL_DEFINE_FADE5(tl_fade5_1, real_t)
 #define tl_fade5_1 tl_fade5
 #endif
 
-inline realv tl_lerp(realv a, realv b, realv t)
+static inline realv tl_lerp(realv a, realv b, realv t)
 {
     return a + t * (b - a);
 }
 
 // Catmull-Rom (Keys, a = -0.5) weights of the taps at -1, 0, 1, 2 for a fraction t in [0, 1).
 // They sum to 1; sum |w| <= 1.25, with equality at t = 0.5 (the overshoot bound).
-inline void tl_catmull_rom(realv t, realv *wm, realv *w0, realv *w1, realv *w2)
+static inline void tl_catmull_rom(realv t, realv *wm, realv *w0, realv *w1, realv *w2)
 {
     realv t2 = t * t;
     *wm = (t * ((real_t)2 - t) - (real_t)1) * t * (real_t)0.5;
@@ -39,7 +39,7 @@ inline void tl_catmull_rom(realv t, realv *wm, realv *w0, realv *w1, realv *w2)
 }
 
 // Hermite step between edge0 and edge1: 0 below, 1 above, 3t^2 - 2t^3 between.
-inline realv tl_smoothstep(realv edge0, realv edge1, realv x)
+static inline realv tl_smoothstep(realv edge0, realv edge1, realv x)
 {
     const realv zero = (realv)((real_t)0), one = (realv)((real_t)1);
     realv t = TL_FMIN(TL_FMAX((x - edge0) / (edge1 - edge0), zero), one);

@@ -101,7 +101,7 @@ TL_INLINE void _tl_split_clamped(coordv p, uintv *cell, realv *f)
 }
 
 // floor(p) in coordinate precision (exact while |p| < 2^63).
-inline coordv tl_floor_coord(coordv p)
+static inline coordv tl_floor_coord(coordv p)
 {
     coordv t = TL_COORD(TL_CONVERT_SAT(long, p));
     return TL_SELECT(t, t - (coord_t)1, t > p);
@@ -119,7 +119,7 @@ TL_INLINE void _tl_split_tiled(coordv p, coord_t period, uintv *cell, realv *f)
     *cell = TL_SELECT(*cell, *cell + per, TL_AS(int, *cell) < 0);
 }
 
-inline uintv _tl_next(uintv cell, coord_t period)
+static inline uintv _tl_next(uintv cell, coord_t period)
 {
     uintv next = cell + 1u;
     return period > (coord_t)0 ? TL_SELECT(next, (uintv)0u, next == (uint)period) : next;
@@ -136,7 +136,7 @@ TL_INLINE void tl_lattice2(coordv p, coord_t period, uintv *c0, uintv *c1, realv
 }
 
 // Cells cell-1 .. cell+2 of p (wrapped when period > 0) and the fraction, for 4-tap kernels.
-inline void tl_lattice4(coordv p, coord_t period, uintv *cm, uintv *c0, uintv *c1, uintv *c2,
+static inline void tl_lattice4(coordv p, coord_t period, uintv *cm, uintv *c0, uintv *c1, uintv *c2,
                         realv *f)
 {
     tl_lattice2(p, period, c0, c1, f);
@@ -161,7 +161,7 @@ TL_INLINE void tl_lattice2h(coordv p, coord_t period, uint prime, uintv *c0, uin
     *h1 = period > (coord_t)0 ? c1 * prime : *h0 + prime;
 }
 
-inline void tl_lattice4h(coordv p, coord_t period, uint prime, uintv *hm, uintv *h0, uintv *h1,
+static inline void tl_lattice4h(coordv p, coord_t period, uint prime, uintv *hm, uintv *h0, uintv *h1,
                          uintv *h2, realv *f)
 {
     uintv cm, c0, c1, c2;
@@ -190,7 +190,7 @@ inline void tl_lattice4h(coordv p, coord_t period, uint prime, uintv *hm, uintv 
 // library call).
 #if TL_W > 1
 #define _TL_DEFINE_NONE(name, type)                                                           \
-    inline int name(TL_V(type) d)                                                             \
+    static inline int name(TL_V(type) d)                                                             \
     {                                                                                         \
         _TL_NONE_TREE(type)                                                                   \
         return (d2.s0 | d2.s1) == 0;                                                          \
@@ -218,7 +218,7 @@ _TL_DEFINE_NONE(_tl_none64, ulong)
 // (lanes that happen to be equal take the one-cell path, with the same bits). Without
 // __builtin_constant_p, never. Its argument must be a variable: on an expression with a call
 // clang answers 0 before inlining.
-inline int _tl_known_uniform(coordv p)
+static inline int _tl_known_uniform(coordv p)
 {
 #if TL_W == 1
     return 1;
@@ -237,7 +237,7 @@ inline int _tl_known_uniform(coordv p)
 // 1 when every lane of h has lane 0's value: a compare into a mask register and one test of
 // it where the compiler has __builtin_reduce_and (an OR tree of the lanes made fractals
 // slower; measured: docs/performance.md).
-inline int tl_lanes_equal(uintv h)
+static inline int tl_lanes_equal(uintv h)
 {
 #if TL_W == 1
     return 1;
@@ -251,7 +251,7 @@ inline int tl_lanes_equal(uintv h)
 // The scalar twin of _tl_split_clamped, for uniform axes. Any exact floor gives its bits: the
 // vector splits all return fl(p - floor(p)) and the low 32 bits of floor(p), with the same
 // clamping, and NaN gives cell 0 and a NaN fraction.
-inline void _tl_split_clamped1(coord_t p, uint *cell, real_t *f)
+static inline void _tl_split_clamped1(coord_t p, uint *cell, real_t *f)
 {
 #if TL_COORD_DOUBLE
     p = p > (coord_t)_TL_SPLIT_LIMIT ? (coord_t)_TL_SPLIT_LIMIT : p;
@@ -332,7 +332,7 @@ TL_INLINE tl_axis_t tl_axis(coordv p, coord_t period, uint prime, uint salt, int
 #endif
 
 #ifdef TL_PERMUTE
-inline int tl_axis_table(const tl_axis_t *a, coord_t period, uint prime, uint salt,
+static inline int tl_axis_table(const tl_axis_t *a, coord_t period, uint prime, uint salt,
                          uintv *terms, uintv *o)
 {
     const uint c = _TL_LANE0(a->cell);

@@ -19,7 +19,7 @@
 // Public device functions are forced inline: PoCL's inliner gives up on the larger noise
 // functions, and a call that passes 16-wide vectors through memory is slow (measured:
 // docs/performance.md).
-#define TL_INLINE inline __attribute__((always_inline))
+#define TL_INLINE static inline __attribute__((always_inline))
 
 #define TL_CAT_(a, b) a##b
 #define TL_CAT(a, b) TL_CAT_(a, b)

@@ -10,11 +10,19 @@
 // integers (seeds, octave counts), B0, B1, ... its images; they are arguments, so a new value
 // never needs a rebuild.
 //
-// field_grid: one work-item per TL_W consecutive pixels of TL_GRID_ROWS rows (row-major
+// On CPU devices each work-item of field_grid covers a block of TL_BLOCK_X x TL_BLOCK_Y
+// cells (a cell: TL_W pixels of TL_GRID_ROWS rows) and field_points TL_BLOCK_POINTS vectors,
+// in work-groups of one, and the block is a function of its own. PoCL compiles a kernel's body
+// three times over (the work-group function and two launchers that each inline it); the block
+// function is compiled once, and its loop over the cells gives the compiler what the
+// work-item loop of a larger work-group gave (invariants hoisted out of the cells). Elsewhere
+// a block is one cell. Build times: docs/performance.md.
+//
+// field_grid: one cell per TL_W consecutive pixels of TL_GRID_ROWS rows (row-major
 //   output, interleaved channels). Pixel centres follow texlib/graph/grid.py:
 //   x = x0 + (gx + c + 0.5) dx, y = y0 + (gy + r + 0.5) dy, the integer offsets exact.
-// field_points: one work-item per TL_W * TL_FIELD_ROWS points of the coordinate arrays
-//   (length padded to a multiple of that by the host).
+// field_points: TL_W * TL_FIELD_ROWS points of the coordinate arrays per cell (length padded
+//   to a multiple of that by the host).
 
 // Unaligned vector access through vector types whose alignment is lowered to the element's:
 // PoCL compiles vloadn/vstoren as element-by-element calls, whereas these become one
@@ -33,7 +41,7 @@ typedef TL_V(TL_OUT_T) __attribute__((aligned(sizeof(TL_OUT_T)))) _tl_outv_u;
 #define TL_OUT(v) TL_CONVERT(TL_OUT_T, v)
 
 // Store the TL_W pixels starting at index `first` (count `valid` <= TL_W of them).
-inline void _tl_store(__global tl_out_t *out, long first, int valid, realv *v)
+static inline void _tl_store(__global tl_out_t *out, long first, int valid, realv *v)
 {
 #if TL_CHANNELS == 1
     if (valid == TL_W) {
@@ -49,14 +57,12 @@ inline void _tl_store(__global tl_out_t *out, long first, int valid, realv *v)
     }
 }
 
-__kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
-                         const long gx, const long gy, const coord_t x0, const coord_t y0,
-                         const coord_t dx, const coord_t dy, TL_GRAPH_PARAMS)
+// The TL_GRID_ROWS x TL_W pixels from row r0, column c0.
+TL_INLINE void _tl_grid_cell(__global tl_out_t *out, const int rows, const int cols,
+                            const long gx, const long gy, const coord_t x0, const coord_t y0,
+                            const coord_t dx, const coord_t dy, const int r0, const int c0,
+                            TL_GRAPH_PARAMS)
 {
-    const int r0 = get_global_id(1) * TL_GRID_ROWS;
-    const int c0 = get_global_id(0) * TL_W;
-    if (r0 >= rows || c0 >= cols)
-        return;
     const longv col = (long)c0 + gx + TL_CONVERT(long, TL_IOTA);
     const coordv x = x0 + (TL_COORD(col) + (coord_t)0.5) * dx;
     const int valid = cols - c0 < TL_W ? cols - c0 : TL_W;
@@ -83,12 +89,10 @@ __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
         _tl_store(out, (long)(r0 + i) * cols + c0, valid, v + i * TL_CHANNELS);
 }
 
-__kernel void field_points(__global tl_out_t *out, const int n, __global const coord_t *xs,
-                           __global const coord_t *ys, TL_GRAPH_PARAMS)
+// The TL_W * TL_FIELD_ROWS points from index i0.
+TL_INLINE void _tl_points_cell(__global tl_out_t *out, __global const coord_t *xs,
+                              __global const coord_t *ys, const int i0, TL_GRAPH_PARAMS)
 {
-    const int i0 = get_global_id(0) * TL_W * TL_FIELD_ROWS;
-    if (i0 >= n)
-        return;
     coordv px[TL_FIELD_ROWS], py[TL_FIELD_ROWS];
     for (int i = 0; i < TL_FIELD_ROWS; ++i) {
         px[i] = TL_VLOAD(xs + i0 + i * TL_W);
@@ -98,4 +102,47 @@ __kernel void field_points(__global tl_out_t *out, const int n, __global const c
     tl_field(px, py, v, TL_GRAPH_ARGS);
     for (int i = 0; i < TL_FIELD_ROWS; ++i)
         _tl_store(out, i0 + i * TL_W, TL_W, v + i * TL_CHANNELS);
+}
+
+// Block (bx, by) of cells.
+static __attribute__((noinline)) void _tl_grid_block(__global tl_out_t *out, const int rows,
+                                                     const int cols, const long gx, const long gy,
+                                                     const coord_t x0, const coord_t y0,
+                                                     const coord_t dx, const coord_t dy,
+                                                     const int bx, const int by, TL_GRAPH_PARAMS)
+{
+    for (int j = 0; j < TL_BLOCK_Y; ++j) {
+        const int r0 = (by * TL_BLOCK_Y + j) * TL_GRID_ROWS;
+        for (int i = 0; i < TL_BLOCK_X; ++i) {
+            const int c0 = (bx * TL_BLOCK_X + i) * TL_W;
+            if (r0 < rows && c0 < cols)
+                _tl_grid_cell(out, rows, cols, gx, gy, x0, y0, dx, dy, r0, c0, TL_GRAPH_ARGS);
+        }
+    }
+}
+
+static __attribute__((noinline)) void _tl_points_block(__global tl_out_t *out, const int n,
+                                                       __global const coord_t *xs,
+                                                       __global const coord_t *ys,
+                                                       const int b, TL_GRAPH_PARAMS)
+{
+    for (int k = 0; k < TL_BLOCK_POINTS; ++k) {
+        const int i0 = (b * TL_BLOCK_POINTS + k) * TL_W * TL_FIELD_ROWS;
+        if (i0 < n)
+            _tl_points_cell(out, xs, ys, i0, TL_GRAPH_ARGS);
+    }
+}
+
+__kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
+                         const long gx, const long gy, const coord_t x0, const coord_t y0,
+                         const coord_t dx, const coord_t dy, TL_GRAPH_PARAMS)
+{
+    _tl_grid_block(out, rows, cols, gx, gy, x0, y0, dx, dy, get_global_id(0), get_global_id(1),
+                   TL_GRAPH_ARGS);
+}
+
+__kernel void field_points(__global tl_out_t *out, const int n, __global const coord_t *xs,
+                           __global const coord_t *ys, TL_GRAPH_PARAMS)
+{
+    _tl_points_block(out, n, xs, ys, get_global_id(0), TL_GRAPH_ARGS);
 }

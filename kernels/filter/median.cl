@@ -22,7 +22,7 @@
 
 // ---- private helpers ------------------------------------------------------------------------
 
-inline __attribute__((always_inline)) realv _tl_median_window(__local const real_t *p,
+static inline __attribute__((always_inline)) realv _tl_median_window(__local const real_t *p,
                                                                const int pitch, const int ky,
                                                                const int kx)
 {
@@ -46,7 +46,7 @@ inline __attribute__((always_inline)) realv _tl_median_window(__local const real
     return TL_SELECT(best[m], (realv)NAN, nan);
 }
 
-inline __attribute__((always_inline)) void
+static inline __attribute__((always_inline)) void
 _tl_median_tile(__global real_t *out, const int out_rows, const int out_cols,
                 __global const real_t *src, const int rows, const int cols, const int oy,
                 const int ox, const int ky, const int kx, const int mode, const real_t cval,

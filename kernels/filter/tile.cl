@@ -40,7 +40,7 @@ typedef realv __attribute__((aligned(sizeof(real_t)))) tl_realv_u;
 // that whole-vector arithmetic on them stays cheap and finite). Indices outside the plane
 // read what `mode` says (common/border.cl); cval for TL_BORDER_CONSTANT. Work-item `lid` of
 // `nl` copies rows lid, lid + nl, ...; the caller puts a barrier after it.
-inline void tl_filter_stage(__local real_t *dst, const int dp, const int srows, const int scols,
+static inline void tl_filter_stage(__local real_t *dst, const int dp, const int srows, const int scols,
                             __global const real_t *src, const int rows, const int cols,
                             const int sy0, const int sx0, const int mode, const real_t cval,
                             const int lid, const int nl)
@@ -88,7 +88,7 @@ typedef struct {
 // Stage this work-group's tile of `src` (one plane, rows x cols): tile_rows + halo_rows rows
 // and tile width + halo_cols columns, starting at output position + (dy, dx) (dy, dx <= 0:
 // the input offset of the filter's first tap). The caller puts a barrier after it.
-inline tl_filter_tile tl_filter_stage_tile(__local real_t *stage, __global const real_t *src,
+static inline tl_filter_tile tl_filter_stage_tile(__local real_t *stage, __global const real_t *src,
                                            const int rows, const int cols, const int dy,
                                            const int dx, const int tile_rows,
                                            const int halo_rows, const int halo_cols,
@@ -112,7 +112,7 @@ inline tl_filter_tile tl_filter_stage_tile(__local real_t *stage, __global const
 
 // Store the TL_W values of v at out[0 .. valid-1] (valid <= TL_W): one vector store when
 // the strip is whole, element by element at a ragged right edge.
-inline void tl_filter_store(__global real_t *out, const int valid, const realv v)
+static inline void tl_filter_store(__global real_t *out, const int valid, const realv v)
 {
     if (valid >= TL_W) {
         TL_VSTORE_G(v, out);

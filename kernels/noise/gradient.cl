@@ -49,13 +49,13 @@ _TL_TABLE _TL_G3Y[16] = {1, 1, -1, -1, 0, 0, 0, 0, 1, -1, 1, -1, 1, -1, 1, -1};
 _TL_TABLE _TL_G3Z[16] = {0, 0, 0, 0, 1, 1, -1, -1, 1, 1, -1, -1, 0, 1, 0, -1};
 
 // One corner shared by every lane (hash h).
-inline realv _tl_grad2_1(uint h, realv fx, realv fy)
+static inline realv _tl_grad2_1(uint h, realv fx, realv fy)
 {
     const uint g = h >> 29;
     return _TL_G2X[g] * fx + _TL_G2Y[g] * fy;
 }
 
-inline realv _tl_grad3_1(uint h, realv x, realv y, realv z)
+static inline realv _tl_grad3_1(uint h, realv x, realv y, realv z)
 {
     const uint g = h >> 28;
     return _TL_G3X[g] * x + _TL_G3Y[g] * y + _TL_G3Z[g] * z;
@@ -68,7 +68,7 @@ inline realv _tl_grad3_1(uint h, realv x, realv y, realv z)
 
 // v with its sign flipped where bit `bit` of h is set. Float values flip by XOR-ing that bit,
 // moved to the sign position, into their bits: two instructions where a select takes three.
-inline realv _tl_flip(realv v, uintv h, uint bit)
+static inline realv _tl_flip(realv v, uintv h, uint bit)
 {
 #if TL_REAL_DOUBLE
     return TL_SELECT(v, -v, TL_RMASK(((h >> bit) & 1u) != 0u));
@@ -78,7 +78,7 @@ inline realv _tl_flip(realv v, uintv h, uint bit)
 }
 
 // g = h >> 29: axis = g & 4 (bit 31), bit1 = g & 2 (bit 30), sign of a = g & 1 (bit 29).
-inline realv _tl_grad2(uintv h, realv fx, realv fy)
+static inline realv _tl_grad2(uintv h, realv fx, realv fy)
 {
     uintv g = h >> 29;
 #ifdef _TL_LOOKUP
@@ -95,7 +95,7 @@ inline realv _tl_grad2(uintv h, realv fx, realv fy)
 }
 
 // g = h >> 28: the signs of u and v are g & 1 (bit 28) and g & 2 (bit 29).
-inline realv _tl_grad3(uintv h, realv x, realv y, realv z)
+static inline realv _tl_grad3(uintv h, realv x, realv y, realv z)
 {
     uintv g = h >> 28;
 #ifdef _TL_LOOKUP

@@ -23,7 +23,7 @@ TL_INLINE realv tl_value3_cubic(coordv px, coordv py, coordv pz, uint seed, coor
 // ---- private --------------------------------------------------------------------------------
 
 // One row of 4 taps along x: sum_i w_i val(hash(x_i, row)).
-inline realv _tl_cubic_row(uintv hm, uintv h0, uintv h1, uintv h2, uintv row, realv wm,
+static inline realv _tl_cubic_row(uintv hm, uintv h0, uintv h1, uintv h2, uintv row, realv wm,
                            realv w0, realv w1, realv w2)
 {
     return wm * tl_hash_signed(tl_hash_mixv(hm ^ row)) +
@@ -35,7 +35,7 @@ inline realv _tl_cubic_row(uintv hm, uintv h0, uintv h1, uintv h2, uintv row, re
 // The 4 rows of taps of a cell that every lane shares: rows[j] = sum_i w_i val(hash(x_i, r[j]))
 // in _tl_cubic_row's order. With 16 lanes the 16 lattice values are one vector hash whose
 // lanes are the taps (i + 4j), each then broadcast; otherwise 16 scalar hashes.
-inline void _tl_cubic_rows1(uint xm, uint x0, uint x1, uint x2, const uint *r, realv wm,
+static inline void _tl_cubic_rows1(uint xm, uint x0, uint x1, uint x2, const uint *r, realv wm,
                             realv w0, realv w1, realv w2, realv *rows)
 {
 #if TL_W == 16

@@ -22,9 +22,9 @@ typedef float4 rreal4;
 
 // ---- private helpers (defined first: the public functions below use them) -----------
 
-inline int _tl_pair_less(int ka, int ia, int kb, int ib) { return ka < kb || (ka == kb && ia < ib); }
+static inline int _tl_pair_less(int ka, int ia, int kb, int ib) { return ka < kb || (ka == kb && ia < ib); }
 
-inline void _tl_pair_sift(__global int* key, __global int* id, int root, int end)
+static inline void _tl_pair_sift(__global int* key, __global int* id, int root, int end)
 {
     int vk = key[root], vi = id[root];
     for (;;) {
@@ -44,7 +44,7 @@ inline void _tl_pair_sift(__global int* key, __global int* id, int root, int end
 // ---- public device functions -------------------------------------------------------------
 
 // ceil(v) as an int for finite v in [-2^30, 2^30] (written out: PoCL calls ceil() out of line).
-inline int tl_raster_ceil_int(rreal v)
+static inline int tl_raster_ceil_int(rreal v)
 {
     int t = (int)v;  // truncates toward zero
     return t + (((rreal)t < v) ? 1 : 0);
@@ -53,7 +53,7 @@ inline int tl_raster_ceil_int(rreal v)
 // Sorts the pairs (key[i], id[i]), i < n, by key then id, moving both arrays: insertion sort
 // when the list is nearly sorted (full == 0: an active edge list changes little from one row
 // to the next), heapsort when it is not (full != 0), so the worst case is O(n log n).
-inline void tl_raster_sort_pairs(__global int* key, __global int* id, int n, int full)
+static inline void tl_raster_sort_pairs(__global int* key, __global int* id, int n, int full)
 {
     if (full && n > 24) {
         for (int s = n / 2 - 1; s >= 0; --s) _tl_pair_sift(key, id, s, n);
@@ -87,7 +87,7 @@ inline void tl_raster_sort_pairs(__global int* key, __global int* id, int n, int
 // row that began above it (init list, built on the host); aet_advance then moves it to row r:
 // it drops the items that ended (keeping the order of the rest and of their keys) and
 // appends the items starting on r. Returns the new count; *appended gets how many came.
-inline int tl_raster_aet_advance(__global int* act, __global int* key, int n, int r,
+static inline int tl_raster_aet_advance(__global int* act, __global int* key, int n, int r,
                                  __global const int2* range, __global const int* row_start,
                                  int* appended)
 {
@@ -109,7 +109,7 @@ inline int tl_raster_aet_advance(__global int* act, __global int* key, int n, in
 }
 
 // Loads the init list of a band into its active list; returns the count.
-inline int tl_raster_aet_begin(__global int* act, __global int* key, __global const int* init_ids,
+static inline int tl_raster_aet_begin(__global int* act, __global int* key, __global const int* init_ids,
                                int init_off, int init_cnt)
 {
     for (int q = 0; q < init_cnt; ++q) {

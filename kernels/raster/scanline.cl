@@ -59,17 +59,17 @@
 // ---- public device functions -------------------------------------------------------------
 
 // 1 when winding number w is inside under the rule (non-zero, or odd), else 0.
-inline int tl_raster_inside(int w, int evenodd) { return evenodd ? (w & 1) : (w != 0); }
+static inline int tl_raster_inside(int w, int evenodd) { return evenodd ? (w & 1) : (w != 0); }
 
 // ---- private helpers ----------------------------------------------------------------------
 
 // x of a coverage piece (x0, y0, y1, slope) at height y.
-inline rreal _tl_piece_x(rreal4 e, rreal y) { return e.x + (y - e.y) * e.w; }
+static inline rreal _tl_piece_x(rreal4 e, rreal y) { return e.x + (y - e.y) * e.w; }
 
-inline int _tl_round_fixed(rreal v) { return (int)(v + (v >= (rreal)0 ? (rreal)0.5 : (rreal)-0.5)); }
+static inline int _tl_round_fixed(rreal v) { return (int)(v + (v >= (rreal)0 ? (rreal)0.5 : (rreal)-0.5)); }
 
 // E[max(u - X, 0)] for X uniform on [xl, xr] (a point mass when w = xr - xl = 0).
-inline rreal _tl_ramp_mean(rreal u, rreal xl, rreal xr, rreal w)
+static inline rreal _tl_ramp_mean(rreal u, rreal xl, rreal xr, rreal w)
 {
     if (u <= xl) return (rreal)0;
     if (u >= xr) return u - (rreal)0.5 * (xl + xr);
@@ -78,7 +78,7 @@ inline rreal _tl_ramp_mean(rreal u, rreal xl, rreal xr, rreal w)
 }
 
 // Adds s * (coverage of the part of a piece between heights y0 < y1) to the row's deltas.
-inline void _tl_cover_emit(__global uint* acc, int cols, rreal4 e, int s, rreal y0, rreal y1)
+static inline void _tl_cover_emit(__global uint* acc, int cols, rreal4 e, int s, rreal y0, rreal y1)
 {
     if (s == 0 || !(y1 > y0)) return;
     rreal xa = _tl_piece_x(e, y0), xb = _tl_piece_x(e, y1);
@@ -111,7 +111,7 @@ inline void _tl_cover_emit(__global uint* acc, int cols, rreal4 e, int s, rreal 
 }
 
 // Piece j before piece k in the order (k1, k2, edge id)?
-inline int _tl_piece_less(int j, int k, __global const rreal* k1, __global const rreal* k2,
+static inline int _tl_piece_less(int j, int k, __global const rreal* k1, __global const rreal* k2,
                           __global const int* pe)
 {
     if (k1[j] != k1[k]) return k1[j] < k1[k];
@@ -119,7 +119,7 @@ inline int _tl_piece_less(int j, int k, __global const rreal* k1, __global const
     return pe[j] < pe[k];
 }
 
-inline void _tl_piece_sift(__global int* a, int root, int end, __global const rreal* k1,
+static inline void _tl_piece_sift(__global int* a, int root, int end, __global const rreal* k1,
                            __global const rreal* k2, __global const int* pe)
 {
     int v = a[root];
@@ -136,7 +136,7 @@ inline void _tl_piece_sift(__global int* a, int root, int end, __global const rr
 
 // Sorts the piece ids a[0..n) by (k1, k2, edge id): heapsort when the list is far from sorted
 // (full), insertion sort when it is nearly sorted (the order changes little between events).
-inline void _tl_piece_sort(__global int* a, int n, int full, __global const rreal* k1,
+static inline void _tl_piece_sort(__global int* a, int n, int full, __global const rreal* k1,
                            __global const rreal* k2, __global const int* pe)
 {
     if (full && n > 24) {
@@ -163,7 +163,7 @@ inline void _tl_piece_sort(__global int* a, int n, int full, __global const rrea
 // Sweeps the active pieces act[0..na) of a cluster over [ylo, yhi], a Y range in which no
 // piece starts or ends: orders them, splits the range at crossings, and gives every piece its
 // weight s, emitting a piece's coverage whenever its weight changes.
-inline void _tl_cover_sweep(__global uint* acc, int cols, int evenodd, int W, rreal ylo,
+static inline void _tl_cover_sweep(__global uint* acc, int cols, int evenodd, int W, rreal ylo,
                             rreal yhi, __global int* act, int na, int full,
                             __global const int* pe, __global const rreal4* edge,
                             __global const int* edir, __global rreal* k1, __global rreal* k2,
@@ -218,7 +218,7 @@ inline void _tl_cover_sweep(__global uint* acc, int cols, int evenodd, int W, rr
 // Processes one cluster (positions [ka, kb) of the strip's active list, sorted by column) and
 // returns the winding number right of it. Per-position state: sya/syb the piece's Y extent in
 // the strip, k1/k2 sort keys, scur its current weight, yop where that weight began.
-inline int _tl_cover_cluster(__global uint* acc, int cols, int evenodd, int W, rreal ys,
+static inline int _tl_cover_cluster(__global uint* acc, int cols, int evenodd, int W, rreal ys,
                              int ka, int kb, __global const int* pe,
                              __global const rreal4* edge, __global const int* edir,
                              __global int* so, __global int* sact, __global rreal* k1,
@@ -309,7 +309,7 @@ inline int _tl_cover_cluster(__global uint* acc, int cols, int evenodd, int W, r
 
 // Column range [a, b] (clamped to the canvas) of item e's part in strip [ys, ys + 1), and
 // its Y extent there.
-inline int2 _tl_cover_columns(rreal4 g, int d, rreal ys, int cols, rreal* ya, rreal* yb)
+static inline int2 _tl_cover_columns(rreal4 g, int d, rreal ys, int cols, rreal* ya, rreal* yb)
 {
     rreal xl, xr;
     if (d != 0) {

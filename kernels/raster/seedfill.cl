@@ -42,7 +42,7 @@
 // a concurrent union (which links roots, and retries when a root it saw has been linked) is
 // never undone, and without it a corridor of single-pixel runs (a spiral's sides) becomes a
 // chain that every find walks to the end.
-inline int tl_raster_find(volatile __global int* p, int x)
+static inline int tl_raster_find(volatile __global int* p, int x)
 {
     for (;;) {
         int q = p[x];
@@ -55,7 +55,7 @@ inline int tl_raster_find(volatile __global int* p, int x)
 }
 
 // Unites the trees of a and b: the larger root is linked below the smaller one.
-inline void tl_raster_union(volatile __global int* p, int a, int b)
+static inline void tl_raster_union(volatile __global int* p, int a, int b)
 {
     for (;;) {
         a = tl_raster_find(p, a);
@@ -73,7 +73,7 @@ inline void tl_raster_union(volatile __global int* p, int a, int b)
 }
 
 // The same for a forest only this work-item touches: plain stores, no atomics.
-inline int _tl_find_local(__global int* p, int x)
+static inline int _tl_find_local(__global int* p, int x)
 {
     for (;;) {
         int q = p[x];
@@ -85,7 +85,7 @@ inline int _tl_find_local(__global int* p, int x)
     }
 }
 
-inline void _tl_union_local(__global int* p, int a, int b)
+static inline void _tl_union_local(__global int* p, int a, int b)
 {
     a = _tl_find_local(p, a);
     b = _tl_find_local(p, b);

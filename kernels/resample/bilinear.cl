@@ -21,7 +21,7 @@
 // ---- private helpers ----------------------------------------------------------------------
 
 // tl_border_index for a 64-bit index: periodic modes reduce it modulo their period first.
-inline int _tl_bilinear_index(const long k, const int n, const int mode)
+static inline int _tl_bilinear_index(const long k, const int n, const int mode)
 {
     if (k >= 0 && k < n)
         return (int)k;
@@ -53,7 +53,7 @@ inline int _tl_bilinear_index(const long k, const int n, const int mode)
 // Returns the interpolated value; NaN for a NaN or infinite coordinate. The weights are
 // computed in coord_t, the sum of the four terms too, then rounded once to float: within
 // 0.5 ulp (plus the coordinate's rounding) of the float64 formula on fp64 devices.
-inline float tl_bilinear_tap(__global const float *img, const int rows, const int cols,
+static inline float tl_bilinear_tap(__global const float *img, const int rows, const int cols,
                              const int row_stride, const int pixel_stride, const coord_t u,
                              const coord_t v, const int mode, const float cval)
 {
@@ -78,7 +78,7 @@ inline float tl_bilinear_tap(__global const float *img, const int rows, const in
 }
 
 // tl_bilinear_tap for the TL_W lanes of (u, v) (the field codegen's coordv); returns realv.
-inline realv tl_bilinear_v(__global const float *img, const int rows, const int cols,
+static inline realv tl_bilinear_v(__global const float *img, const int rows, const int cols,
                            const int row_stride, const int pixel_stride, const coordv u,
                            const coordv v, const int mode, const float cval)
 {

@@ -67,7 +67,7 @@
 // evaluated as d = M (1 + (m / M)^e)^(1/e) with M = max(|dx|, |dy|), m = min
 // (minkowski_edge.cl): the same two powers per site as |dx|^e + |dy|^e, but nothing
 // underflows (0.05^30 is below float's range, and F1 came out 0 at exponent 30).
-inline realv _tl_vor_key(realv dx, realv dy, int metric, real_t e)
+static inline realv _tl_vor_key(realv dx, realv dy, int metric, real_t e)
 {
     realv ax = TL_FABS(dx), ay = TL_FABS(dy);
     if (metric == TL_VORONOI_EUCLIDEAN)
@@ -80,18 +80,18 @@ inline realv _tl_vor_key(realv dx, realv dy, int metric, real_t e)
     return _tl_mk_rho_grad(dx, dy, e, &gx, &gy);
 }
 
-inline realv _tl_vor_key_of(realv d, int metric)
+static inline realv _tl_vor_key_of(realv d, int metric)
 {
     return metric == TL_VORONOI_EUCLIDEAN ? d * d : d;
 }
 
-inline realv _tl_vor_dist_of(realv key, int metric)
+static inline realv _tl_vor_dist_of(realv key, int metric)
 {
     return metric == TL_VORONOI_EUCLIDEAN ? sqrt(key) : key;
 }
 
 // The hash term of cell c + a along one axis (wrapped modulo the period when tiled).
-inline uintv _tl_vor_term(uintv c, int a, coord_t period, uint prime)
+static inline uintv _tl_vor_term(uintv c, int a, coord_t period, uint prime)
 {
     if (period > (coord_t)0) {
         int per = (int)period;
@@ -113,7 +113,7 @@ typedef struct {
 
 // Site of the cell whose hash terms are tx, ty, at offset (a, b) from the point's cell,
 // relative to the point's cell origin, and its hash.
-inline void _tl_vor_site_h(const _tl_vor_point *q, uintv tx, uintv ty, int a, int b,
+static inline void _tl_vor_site_h(const _tl_vor_point *q, uintv tx, uintv ty, int a, int b,
                            realv *sx, realv *sy, uintv *h)
 {
     *h = tl_hash_mixv(tx ^ ty ^ q->s);
@@ -124,7 +124,7 @@ inline void _tl_vor_site_h(const _tl_vor_point *q, uintv tx, uintv ty, int a, in
 }
 
 // Site of cell (cx + a, cy + b) relative to the point's cell origin, and its hash.
-inline void _tl_vor_site(const _tl_vor_point *q, int a, int b, realv *sx, realv *sy,
+static inline void _tl_vor_site(const _tl_vor_point *q, int a, int b, realv *sx, realv *sy,
                          uintv *h)
 {
     _tl_vor_site_h(q, _tl_vor_term(q->cx, a, q->period, TL_PX),
@@ -132,7 +132,7 @@ inline void _tl_vor_site(const _tl_vor_point *q, int a, int b, realv *sx, realv 
 }
 
 // Lower bound B(r) on the distance from p to any site in ring r >= 1.
-inline realv _tl_vor_bound(const _tl_vor_point *q, int r)
+static inline realv _tl_vor_bound(const _tl_vor_point *q, int r)
 {
     return (real_t)(r - 1) + q->m + ((real_t)1 - q->jitter) * (real_t)0.5;
 }
@@ -145,7 +145,7 @@ typedef struct {
     intv a1, b1;      // its cell offset
 } _tl_vor_best;
 
-inline void _tl_vor_consider(const _tl_vor_point *q, _tl_vor_best *best, int a, int b,
+static inline void _tl_vor_consider(const _tl_vor_point *q, _tl_vor_best *best, int a, int b,
                              realv sx, realv sy, uintv h, int metric, real_t e)
 {
     realv key = _tl_vor_key(sx - q->fx, sy - q->fy, metric, e);
@@ -162,7 +162,7 @@ inline void _tl_vor_consider(const _tl_vor_point *q, _tl_vor_best *best, int a, 
     best->b1 = TL_SELECT(best->b1, (intv)b, icloser);
 }
 
-inline void _tl_vor_visit(const _tl_vor_point *q, _tl_vor_best *best, int a, int b,
+static inline void _tl_vor_visit(const _tl_vor_point *q, _tl_vor_best *best, int a, int b,
                           int metric, real_t e)
 {
     realv sx, sy;
@@ -172,7 +172,7 @@ inline void _tl_vor_visit(const _tl_vor_point *q, _tl_vor_best *best, int a, int
 }
 
 // The 3x3 block (rings 0 and 1), fully unrolled, each axis' hash terms computed once.
-inline void _tl_vor_block3(const _tl_vor_point *q, _tl_vor_best *best, int metric, real_t e)
+static inline void _tl_vor_block3(const _tl_vor_point *q, _tl_vor_best *best, int metric, real_t e)
 {
     uintv tx[3], ty[3];
     for (int k = 0; k < 3; ++k) {
@@ -199,7 +199,7 @@ inline void _tl_vor_block3(const _tl_vor_point *q, _tl_vor_best *best, int metri
              a <= (r); a += _step)
 
 // Visit every cell of ring r.
-inline void _tl_vor_ring(const _tl_vor_point *q, _tl_vor_best *best, int r, int metric,
+static inline void _tl_vor_ring(const _tl_vor_point *q, _tl_vor_best *best, int r, int metric,
                          real_t e)
 {
     _TL_VOR_FOR_RING(r, a, b) {
@@ -221,7 +221,7 @@ inline void _tl_vor_ring(const _tl_vor_point *q, _tl_vor_best *best, int r, int 
 // both are taken, and points inside a wedge are at distance 0 (tested geometrically: their
 // two float distances may round apart). `flat` says whether the smaller component of d is 0
 // in exact arithmetic (the caller decides it exactly; rounded positions may miss it).
-inline realv _tl_vor_edge_linf(realv px, realv py, realv dx, realv dy, rmaskv flat)
+static inline realv _tl_vor_edge_linf(realv px, realv py, realv dx, realv dy, rmaskv flat)
 {
     rmaskv swap = TL_FABS(dy) > TL_FABS(dx);
     realv t = px;
@@ -251,7 +251,7 @@ inline realv _tl_vor_edge_linf(realv px, realv py, realv dx, realv dy, rmaskv fl
 // border of s_1's cell is where the nearest of these regions begins). Euclidean: the bisector
 // is a line, (|p - s_k|^2 - |p - s_1|^2) / (2 |s_k - s_1|) away. Manhattan: u = x + y,
 // v = x - y maps L1 isometrically onto L-infinity (|x| + |y| = max(|u|, |v|)).
-inline realv _tl_vor_edge_distance(realv px, realv py, realv dx, realv dy, realv key_k,
+static inline realv _tl_vor_edge_distance(realv px, realv py, realv dx, realv dy, realv key_k,
                                    realv key_1, int metric, rmaskv flat)
 {
     if (metric == TL_VORONOI_EUCLIDEAN)
@@ -270,7 +270,7 @@ inline realv _tl_vor_edge_distance(realv px, realv py, realv dx, realv dy, realv
 // |dx| - |dy| below that rounding (1.2e-7 cells in float, 2e-16 in double) could pass too.
 // Rounded site positions missed ties at non-dyadic jitter (the edge jumped by up to 0.03
 // cells across a lattice line, caught in review).
-inline rmaskv _tl_vor_flat(const _tl_vor_point *q, const _tl_vor_best *best, int a, int b,
+static inline rmaskv _tl_vor_flat(const _tl_vor_point *q, const _tl_vor_best *best, int a, int b,
                            uintv h, realv ex, realv ey, int metric)
 {
     if (metric != TL_VORONOI_MANHATTAN)
@@ -285,7 +285,7 @@ inline rmaskv _tl_vor_flat(const _tl_vor_point *q, const _tl_vor_best *best, int
 
 // Edge pass: the smallest distance from p to the region of the nearest site and another
 // site of ring r (0 where they tie at p: p is on the border).
-inline void _tl_vor_edge_ring(const _tl_vor_point *q, const _tl_vor_best *best, int r,
+static inline void _tl_vor_edge_ring(const _tl_vor_point *q, const _tl_vor_best *best, int r,
                               int metric, realv *edge)
 {
     _TL_VOR_FOR_RING(r, a, b) {
@@ -306,7 +306,7 @@ inline void _tl_vor_edge_ring(const _tl_vor_point *q, const _tl_vor_best *best, 
 // One site of the minkowski edge pass: its offset from s_1, the distance from p to the
 // midpoint of the two (on their bisector), and its lower bound (d_k - d_1) / 2 (INFINITY for
 // s_1 itself); a tie at p (d_k <= d_1) sets E to 0, since p is then on the border.
-inline realv _tl_vor_mink_site(const _tl_vor_point *q, const _tl_vor_best *best, int a, int b,
+static inline realv _tl_vor_mink_site(const _tl_vor_point *q, const _tl_vor_best *best, int a, int b,
                                real_t e, realv d1, realv *dx, realv *dy, realv *mid, realv *E)
 {
     realv sx, sy;
@@ -323,7 +323,7 @@ inline realv _tl_vor_mink_site(const _tl_vor_point *q, const _tl_vor_best *best,
 }
 
 // Lower E to the distance to the border with the site at offset (dx, dy) where `need`.
-inline void _tl_vor_mink_search(const _tl_vor_point *q, const _tl_vor_best *best, real_t e,
+static inline void _tl_vor_mink_search(const _tl_vor_point *q, const _tl_vor_best *best, real_t e,
                                 realv dx, realv dy, rmaskv need, realv *E)
 {
     realv bound = TL_SELECT((realv)((real_t)1), *E, *E > (real_t)0);  // E = 0: not needed
@@ -337,7 +337,7 @@ inline void _tl_vor_mink_search(const _tl_vor_point *q, const _tl_vor_best *best
 // the 3x3 sites get the one-dimensional search of minkowski_edge.cl in the order of their
 // lower bounds (d_k - d_1) / 2, each point of the vector taking its own next site, until no
 // point has a site left below its E; then the rings beyond, while B(r) < d_1 + 2 E.
-inline realv _tl_vor_edge_minkowski_pass(const _tl_vor_point *q, const _tl_vor_best *best,
+static inline realv _tl_vor_edge_minkowski_pass(const _tl_vor_point *q, const _tl_vor_best *best,
                                          real_t e, realv d1)
 {
     const realv inf = (realv)((real_t)INFINITY);
@@ -381,7 +381,7 @@ inline realv _tl_vor_edge_minkowski_pass(const _tl_vor_point *q, const _tl_vor_b
 }
 
 // Smooth-F1 pass: sum of exp(-(d_k - d1) / s) over the sites of ring r with d_k < cut.
-inline void _tl_vor_smooth_ring(const _tl_vor_point *q, int r, int metric, real_t e,
+static inline void _tl_vor_smooth_ring(const _tl_vor_point *q, int r, int metric, real_t e,
                                 real_t smoothness, realv d1, realv cut, realv *sum)
 {
     _TL_VOR_FOR_RING(r, a, b) {
@@ -395,7 +395,7 @@ inline void _tl_vor_smooth_ring(const _tl_vor_point *q, int r, int metric, real_
 }
 
 // The exact nearest (and second nearest) site search of the header.
-inline void _tl_vor_search(coordv px, coordv py, uint seed, coord_t period, real_t jitter,
+static inline void _tl_vor_search(coordv px, coordv py, uint seed, coord_t period, real_t jitter,
                            real_t exponent, int metric, int need_f2, _tl_vor_point *q,
                            _tl_vor_best *best)
 {

@@ -43,7 +43,7 @@
 
 // rho(v) and its gradient (gx, gy), from M = max |v_i| and r = min / M: rho = M (1 + r^e)^(1/e),
 // d rho / d v_big = (1 + r^e)^(1/e - 1), d rho / d v_small = r^(e-1) (1 + r^e)^(1/e - 1).
-inline realv _tl_mk_rho_grad(realv vx, realv vy, real_t e, realv *gx, realv *gy)
+static inline realv _tl_mk_rho_grad(realv vx, realv vy, real_t e, realv *gx, realv *gy)
 {
     realv ax = TL_FABS(vx), ay = TL_FABS(vy);
     rmaskv xbig = ax >= ay;
@@ -62,7 +62,7 @@ inline realv _tl_mk_rho_grad(realv vx, realv vy, real_t e, realv *gx, realv *gy)
 
 // sign(v) |v|^(e-1) / rho^(e-1) for one component, from P = (|v| / M)^e, a = |v| / M and
 // rho / M = S^(1/e) (so rho^(e-1) / M^(e-1) = S / S^(1/e)).
-inline realv _tl_mk_grad1(realv v, realv P, realv a, realv S, realv root)
+static inline realv _tl_mk_grad1(realv v, realv P, realv a, realv S, realv root)
 {
     realv m = TL_SELECT((P / a) * (root / S), (realv)((real_t)0), a == (real_t)0);
     return TL_SELECT(m, -m, v < (real_t)0);
@@ -78,7 +78,7 @@ typedef struct {
 } _tl_mk_pair;
 
 // At q = (s, w): sign function G, Newton value g, and the slopes g_s, g_w of point 1.
-inline void _tl_mk_eval(const _tl_mk_pair *k, realv s, realv w, realv *G, realv *g, realv *gs,
+static inline void _tl_mk_eval(const _tl_mk_pair *k, realv s, realv w, realv *G, realv *g, realv *gs,
                         realv *gw)
 {
     const real_t e = k->e;
@@ -108,7 +108,7 @@ inline void _tl_mk_eval(const _tl_mk_pair *k, realv s, realv w, realv *G, realv 
 
 // beta(w) by bracketed Newton from s0; *ok is false where the root lies outside [lo, hi]
 // (such lines hold no point nearer than E). Also returns g_s and g_w there.
-inline realv _tl_mk_beta(const _tl_mk_pair *k, realv w, realv s0, realv *gs, realv *gw,
+static inline realv _tl_mk_beta(const _tl_mk_pair *k, realv w, realv s0, realv *gs, realv *gw,
                          rmaskv *ok)
 {
     realv lo = k->lo, hi = k->hi;
@@ -149,7 +149,7 @@ typedef struct {
 } _tl_mk_sample;
 
 // The bisector point on line w and the distance H to it, with H'(w).
-inline _tl_mk_sample _tl_mk_sample_at(const _tl_mk_pair *k, realv w, realv s0)
+static inline _tl_mk_sample _tl_mk_sample_at(const _tl_mk_pair *k, realv w, realv s0)
 {
     _tl_mk_sample r;
     realv gs, gw, hx, hy;
@@ -166,7 +166,7 @@ inline _tl_mk_sample _tl_mk_sample_at(const _tl_mk_pair *k, realv w, realv s0)
 // Whether [a, b] provably holds a local minimum of H inside: H falls after a and is back at
 // H(a) or above by b (or rises again before b), or the mirror image. A sign change of H' is
 // one case; a sharp bend followed by a bump inside one interval is the other.
-inline rmaskv _tl_mk_holds_min(const _tl_mk_sample *a, const _tl_mk_sample *b)
+static inline rmaskv _tl_mk_holds_min(const _tl_mk_sample *a, const _tl_mk_sample *b)
 {
     return a->ok && b->ok &&
            ((a->dH < (real_t)0 && (b->dH >= (real_t)0 || b->H >= a->H)) ||
@@ -179,7 +179,7 @@ typedef struct {
     realv score1, score2;
 } _tl_mk_brackets;
 
-inline void _tl_mk_no_brackets(_tl_mk_brackets *br)
+static inline void _tl_mk_no_brackets(_tl_mk_brackets *br)
 {
     _tl_mk_sample none;
     none.w = none.s = none.H = none.dH = (realv)((real_t)0);
@@ -189,7 +189,7 @@ inline void _tl_mk_no_brackets(_tl_mk_brackets *br)
 }
 
 // Keep [a, b] among the two best if its score (INFINITY: not a bracket) is low enough.
-inline void _tl_mk_keep(_tl_mk_brackets *br, const _tl_mk_sample *a, const _tl_mk_sample *b,
+static inline void _tl_mk_keep(_tl_mk_brackets *br, const _tl_mk_sample *a, const _tl_mk_sample *b,
                         realv score)
 {
     rmaskv first = score < br->score1, second = !first && score < br->score2;
@@ -208,7 +208,7 @@ inline void _tl_mk_keep(_tl_mk_brackets *br, const _tl_mk_sample *a, const _tl_m
     br->score1 = TL_SELECT(br->score1, score, first);
 }
 
-inline void _tl_mk_offer(_tl_mk_brackets *br, const _tl_mk_sample *a, const _tl_mk_sample *b)
+static inline void _tl_mk_offer(_tl_mk_brackets *br, const _tl_mk_sample *a, const _tl_mk_sample *b)
 {
     rmaskv is = _tl_mk_holds_min(a, b);
     // score: where the tangents at the two ends cross, the least a convex H (or a V-shaped
@@ -223,7 +223,7 @@ inline void _tl_mk_offer(_tl_mk_brackets *br, const _tl_mk_sample *a, const _tl_
 
 // Sweep n lines evenly over [w0, w1], continuing beta from line to line; track the best
 // sample and offer each neighbouring pair as a bracket.
-inline void _tl_mk_sweep(const _tl_mk_pair *k, realv w0, realv w1, int n, realv s_start,
+static inline void _tl_mk_sweep(const _tl_mk_pair *k, realv w0, realv w1, int n, realv s_start,
                          _tl_mk_brackets *br, realv *best, realv *best_w, realv *best_s)
 {
     _tl_mk_sample prev, cur;
@@ -247,7 +247,7 @@ inline void _tl_mk_sweep(const _tl_mk_pair *k, realv w0, realv w1, int n, realv 
 // Shrink a bracket that holds a minimum, keeping that property: Illinois steps (regula
 // falsi on H' that halves a stale end) while H' changes sign across it, bisection
 // otherwise. Returns the smallest H seen.
-inline realv _tl_mk_refine(const _tl_mk_pair *k, _tl_mk_sample a, _tl_mk_sample b,
+static inline realv _tl_mk_refine(const _tl_mk_pair *k, _tl_mk_sample a, _tl_mk_sample b,
                            realv score)
 {
     realv best = (realv)((real_t)INFINITY);
@@ -283,7 +283,7 @@ inline realv _tl_mk_refine(const _tl_mk_pair *k, _tl_mk_sample a, _tl_mk_sample 
 }
 
 // dir (|t|^e - |t - b|^e - rhs): increasing in t once dir = sign(b)
-inline realv _tl_mk_kink_f(realv t, realv b, realv rhs, realv dir, real_t e)
+static inline realv _tl_mk_kink_f(realv t, realv b, realv rhs, realv dir, real_t e)
 {
     return dir * (tl_pow_pos(TL_FABS(t), e) - tl_pow_pos(TL_FABS(t - b), e) - rhs);
 }
@@ -296,7 +296,7 @@ inline realv _tl_mk_kink_f(realv t, realv b, realv rhs, realv dir, real_t e)
 // (u -> sign(u) |u|^(e-1) increases), so bisection finds it. This returns the crossing's w,
 // and *found is false where it lies beyond +-R of the point tp along the line (too far to
 // matter). (A flag, not NaN: relaxed math may assume no NaN.)
-inline realv _tl_mk_kink_w(const _tl_mk_pair *k, realv b, realv c, real_t sign, realv tp,
+static inline realv _tl_mk_kink_w(const _tl_mk_pair *k, realv b, realv c, real_t sign, realv tp,
                            realv R, realv ox, realv oy, realv tx, realv ty, realv *s_at,
                            rmaskv *found)
 {
@@ -322,7 +322,7 @@ inline realv _tl_mk_kink_w(const _tl_mk_pair *k, realv b, realv c, real_t sign, 
 
 // Distance under minkowski(e) from p to the region where s_k is at least as near as s_1,
 // or E where that is E or more; (px, py) = p - s_1, (dx, dy) = s_k - s_1, E > 0 finite.
-inline realv _tl_vor_edge_minkowski(realv px, realv py, realv dx, realv dy, real_t e, realv E)
+static inline realv _tl_vor_edge_minkowski(realv px, realv py, realv dx, realv dy, real_t e, realv E)
 {
     _tl_mk_pair k;
     k.e = e;

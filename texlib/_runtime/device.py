@@ -60,9 +60,11 @@ class DeviceFacts:
     correctly_rounded_divide_sqrt : bool
         Whether ``-cl-fp32-correctly-rounded-divide-sqrt`` is supported (float32 mode uses it).
     grid_local_size, points_local_size : tuple of int or None
-        Work-group shapes for the 2D grid and 1D points kernels. PoCL compiles a kernel once
+        Work-group shapes for 2D grid and 1D points kernels. PoCL compiles a kernel once
         per work-group shape, so CPU devices get one fixed shape for every render size;
-        other devices let the driver choose (None).
+        other devices let the driver choose (None). The field kernels run such a shape as
+        one work-item looping over its cells, in work-groups of one
+        (``kernels/field/entry.cl``).
     grid_rows : int
         Pixel rows per work-item of the grid kernel: 4 on CPU devices, 1 elsewhere. On a CPU
         the rows share their x-only work and give the out-of-order core independent

@@ -95,11 +95,13 @@ def render(
         out = _check_out(out, out_shape, gen.out_dtype)
     coord = gen.coord_dtype.type
     kernel = codegen.kernels_for(rt, gen)["field_grid"]
+    bx, by = codegen.field_block(gen.facts)
+    cpu = gen.facts.grid_local_size is not None
     with OutputBuffer(rt, out) as buf:
         kernel.launch(
             rt.queue,
-            (-(-cols // gen.width), -(-rows // gen.facts.grid_rows)),
-            local_size=gen.facts.grid_local_size,
+            (-(-cols // (gen.width * bx)), -(-rows // (gen.facts.grid_rows * by))),
+            local_size=(1, 1) if cpu else None,
             out=buf.buffer,
             rows=rows,
             cols=cols,
@@ -127,7 +129,7 @@ def sample(
     shape = xs.shape
     rt, gen, order = compile_field(field, ctx, precision, np.float32)
     n = xs.size
-    per_item = gen.width * gen.rows  # points per work-item
+    per_item = gen.width * gen.rows  # points per cell
     padded = max(-(-n // per_item) * per_item, per_item)
     if padded >= 2**31:
         raise ValueError(f"x, y: at most {2**31 - 1 - per_item} points per call, got {n}")
@@ -138,6 +140,8 @@ def sample(
         coords.append(flat)
     out = aligned_empty((padded, gen.channels), np.float32)
     kernel = codegen.kernels_for(rt, gen)["field_points"]
+    block = codegen.points_block(gen.facts)
+    cpu = gen.facts.points_local_size is not None
     mf = cl.mem_flags
     with OutputBuffer(rt, out) as buf:
         xb, yb = (
@@ -145,8 +149,8 @@ def sample(
         )
         kernel.launch(
             rt.queue,
-            (padded // per_item,),
-            local_size=gen.facts.points_local_size,
+            (-(-padded // (per_item * block)),),
+            local_size=(1,) if cpu else None,
             out=buf.buffer,
             n=padded,
             xs=xb,
