@@ -256,3 +256,32 @@ def test_halo_arguments_are_checked():
         field.render((4, 4), halo=1.5)
     with pytest.raises(ValueError, match=r"shape \(10, 10\)"):
         field.render((4, 4), halo=3, out=np.empty((4, 4), np.float32))
+
+
+# ---- precompile ------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_precompile_builds_each_structure_once_and_renders_then_build_nothing(jobs):
+    x, y = tl.coords()
+    fields = [tl.fbm(tl.perlin(scale=3, seed=s), octaves=3) + s for s in range(3)] + [
+        tl.voronoi(scale=4, output="f2-f1") * (1 + x),
+        tl.ridged(tl.value_noise(scale=3, at=(x, y, 0.25)), octaves=2),
+    ]  # three structures
+    want = [field.render((16, 24)) for field in fields]
+    ctx = cl.Context(runtime().context.devices)  # a context with nothing built yet
+    seen = []
+    assert tl.precompile(fields, jobs=jobs, ctx=ctx, progress=lambda *a: seen.append(a)) == 3
+    assert seen == [(1, 3), (2, 3), (3, 3)]
+    builds = build_count()
+    for field, expected in zip(fields, want, strict=True):
+        assert_array_equal(field.render((16, 24), ctx=ctx), expected)
+    assert build_count() == builds
+    assert tl.precompile(fields, ctx=ctx) == 0
+
+
+def test_precompile_checks_its_arguments():
+    with pytest.raises(TypeError, match=r"fields\[1\]"):
+        tl.precompile([tl.perlin(), 3.0])
+    with pytest.raises(ValueError, match="jobs"):
+        tl.precompile([tl.perlin()], jobs=0)

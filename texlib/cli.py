@@ -82,10 +82,12 @@ def cmd_gallery(args):
 
 def cmd_render(args):
     """Render the field a Python file defines."""
-    from .gallery import load_field
+    from .gallery import build_progress, load_field
+    from .graph.precompile import precompile
     from .io import write_image
 
     field, _ = load_field(args.file)
+    precompile([field], precision=args.precision, jobs=1, progress=build_progress(print))
     start = time.perf_counter()
     image = field.render(args.size, region=args.region, precision=args.precision)
     seconds = time.perf_counter() - start

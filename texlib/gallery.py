@@ -17,6 +17,7 @@ from importlib.resources import files
 from pathlib import Path
 
 from .graph.field import Field
+from .graph.precompile import precompile
 from .io import write_image
 
 __all__ = ["Panel", "build_gallery", "gallery_dir", "load_field", "panels"]
@@ -61,12 +62,28 @@ class Panel:
     seconds: float
 
 
+def build_progress(report):
+    """A ``progress(done, total)`` for :func:`texlib.precompile` that reports through
+    ``report`` (a function of one line of text, or None): "compiling N kernels" first, then
+    every kernel done."""
+    if report is None:
+        return None
+    start = time.perf_counter()
+
+    def progress(done, total):
+        if done == 1:
+            report(f"compiling {total} kernel{'s' if total > 1 else ''}")
+        report(f"  {done}/{total} compiled ({time.perf_counter() - start:.1f} s)")
+
+    return progress
+
+
 def panels():
     """Return the panel scripts in display order."""
     return sorted(gallery_dir().glob("[0-9]*.py"))
 
 
-def build_gallery(out_dir, *, size=512, progress=print):
+def build_gallery(out_dir, *, size=512, progress=print, jobs=None):
     """Render every panel to ``out_dir/<name>.png`` and write ``out_dir/index.html``.
 
     Parameters
@@ -76,7 +93,10 @@ def build_gallery(out_dir, *, size=512, progress=print):
     size : int
         Side of each square panel in pixels.
     progress : callable or None
-        Called with one line of text per panel.
+        Called with one line of text per panel, and with the kernel builds' progress.
+    jobs : int, optional
+        Processes that build the panels' kernels (:func:`texlib.precompile`); default the
+        CPU count.
 
     Returns
     -------
@@ -85,11 +105,11 @@ def build_gallery(out_dir, *, size=512, progress=print):
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     scripts = panels()
+    loaded = [load_field(script) for script in scripts]
+    precompile([field for field, _ in loaded], jobs=jobs, progress=build_progress(progress))
     done = []
-    for i, script in enumerate(scripts, 1):
-        field, doc = load_field(script)
+    for i, (script, (field, doc)) in enumerate(zip(scripts, loaded, strict=True), 1):
         title, _, definition = doc.partition("\n")
-        field.render((8, 8))  # build (or fetch) the kernel outside the timing
         start = time.perf_counter()
         image = field.render((size, size))
         seconds = time.perf_counter() - start

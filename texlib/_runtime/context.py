@@ -80,6 +80,12 @@ class ContextCache:
                 entry.kernels = {k.function_name: Kernel(k, scalar_types) for k in built}
             return entry.kernels
 
+    def built(self, source: str, options: tuple[str, ...]) -> bool:
+        """Whether the program of ``source`` and ``options`` is built (its kernels cached)."""
+        with self._lock:
+            entry = self._programs.get((source, options))
+        return entry is not None and entry.kernels is not None
+
     def scratch(self, name: str, nbytes: int) -> cl.Buffer:
         """A device buffer of at least ``nbytes``, reused across calls (a new buffer costs a
         page fault per 4 KiB on CPU devices); callers hold :attr:`scratch_lock`. Buffers

@@ -20,6 +20,7 @@ from .ops import (
     stack,
     tan,
 )
+from .precompile import precompile
 from .render import show_source
 
 __all__ = [
@@ -39,6 +40,7 @@ __all__ = [
     "maximum",
     "minimum",
     "mix",
+    "precompile",
     "show_source",
     "sin",
     "smoothstep",

@@ -44,6 +44,7 @@ from .._runtime.context import Runtime, on_clear_caches, scalar_types
 from .._runtime.device import DeviceFacts
 from .._runtime.launch import Kernel
 from .._runtime.programs import inline_includes
+from .._runtime.warm import ProgramSpec
 from ..errors import GraphError
 from .field import Arity, Field, Packed, Refs, RowFusion
 
@@ -457,13 +458,34 @@ def pack_arguments(rt: Runtime, gen: Generated, order: Sequence[Field]) -> dict[
     }
 
 
-def kernels_for(rt: Runtime, gen: Generated) -> dict[str, Kernel]:
-    """The kernels (``field_grid``, ``field_points``) of ``gen``, built once per context."""
-    return rt.program(
-        gen.source,
-        gen.options,
-        origin="<generated field kernel>",
+def grid_local_size(facts: DeviceFacts) -> tuple[int, int] | None:
+    """The work-group shape ``field_grid`` is launched with (one block: :func:`field_block`)."""
+    return (1, 1) if facts.grid_local_size is not None else None
+
+
+def points_local_size(facts: DeviceFacts) -> tuple[int] | None:
+    """The work-group shape ``field_points`` is launched with."""
+    return (1,) if facts.points_local_size is not None else None
+
+
+def program_spec(gen: Generated) -> ProgramSpec:
+    """``gen`` as a program to build, with ``field_grid``'s first launch (what a render
+    compiles)."""
+    return ProgramSpec(
+        source=gen.source,
+        options=gen.options,
+        origin=_ORIGIN,
         scalar_types=scalar_types(
             real_double=gen.real_double, coord_double=gen.coord_dtype == np.float64
         ),
+        launches=(("field_grid", grid_local_size(gen.facts)),),
     )
+
+
+_ORIGIN = "<generated field kernel>"
+
+
+def kernels_for(rt: Runtime, gen: Generated) -> dict[str, Kernel]:
+    """The kernels (``field_grid``, ``field_points``) of ``gen``, built once per context."""
+    spec = program_spec(gen)
+    return rt.program(spec.source, spec.options, origin=spec.origin, scalar_types=spec.scalar_types)

@@ -96,12 +96,11 @@ def render(
     coord = gen.coord_dtype.type
     kernel = codegen.kernels_for(rt, gen)["field_grid"]
     bx, by = codegen.field_block(gen.facts)
-    cpu = gen.facts.grid_local_size is not None
     with OutputBuffer(rt, out) as buf:
         kernel.launch(
             rt.queue,
             (-(-cols // (gen.width * bx)), -(-rows // (gen.facts.grid_rows * by))),
-            local_size=(1, 1) if cpu else None,
+            local_size=codegen.grid_local_size(gen.facts),
             out=buf.buffer,
             rows=rows,
             cols=cols,
@@ -141,16 +140,13 @@ def sample(
     out = aligned_empty((padded, gen.channels), np.float32)
     kernel = codegen.kernels_for(rt, gen)["field_points"]
     block = codegen.points_block(gen.facts)
-    cpu = gen.facts.points_local_size is not None
     mf = cl.mem_flags
     with OutputBuffer(rt, out) as buf:
-        xb, yb = (
-            cl.Buffer(rt.context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=c) for c in coords
-        )
+        xb, yb = (cl.Buffer(rt.context, mf.READ_ONLY | mf.COPY_HOST_PTR, hostbuf=c) for c in coords)
         kernel.launch(
             rt.queue,
             (-(-padded // (per_item * block)),),
-            local_size=(1,) if cpu else None,
+            local_size=codegen.points_local_size(gen.facts),
             out=buf.buffer,
             n=padded,
             xs=xb,
