@@ -1,4 +1,6 @@
-// field/entry.cl -- the two entry points of every generated field program.
+// field/entry.cl -- the entry points of generated field programs: field_grid (renders) or,
+// with TL_ENTRY_POINTS, field_points (samples), one per program so that a render never
+// builds the points kernel.
 //
 // texlib/graph/codegen.py writes, before including this file, the function
 //   void tl_field(const coordv *xs, const coordv *ys, realv *out, TL_GRAPH_PARAMS)
@@ -57,6 +59,8 @@ static inline void _tl_store(__global tl_out_t *out, long first, int valid, real
     }
 }
 
+#if !TL_ENTRY_POINTS
+
 // The TL_GRID_ROWS x TL_W pixels from row r0, column c0.
 TL_INLINE void _tl_grid_cell(__global tl_out_t *out, const int rows, const int cols,
                             const long gx, const long gy, const coord_t x0, const coord_t y0,
@@ -89,21 +93,6 @@ TL_INLINE void _tl_grid_cell(__global tl_out_t *out, const int rows, const int c
         _tl_store(out, (long)(r0 + i) * cols + c0, valid, v + i * TL_CHANNELS);
 }
 
-// The TL_W * TL_FIELD_ROWS points from index i0.
-TL_INLINE void _tl_points_cell(__global tl_out_t *out, __global const coord_t *xs,
-                              __global const coord_t *ys, const int i0, TL_GRAPH_PARAMS)
-{
-    coordv px[TL_FIELD_ROWS], py[TL_FIELD_ROWS];
-    for (int i = 0; i < TL_FIELD_ROWS; ++i) {
-        px[i] = TL_VLOAD(xs + i0 + i * TL_W);
-        py[i] = TL_VLOAD(ys + i0 + i * TL_W);
-    }
-    realv v[TL_FIELD_ROWS * TL_CHANNELS];
-    tl_field(px, py, v, TL_GRAPH_ARGS);
-    for (int i = 0; i < TL_FIELD_ROWS; ++i)
-        _tl_store(out, i0 + i * TL_W, TL_W, v + i * TL_CHANNELS);
-}
-
 // Block (bx, by) of cells.
 static __attribute__((noinline)) void _tl_grid_block(__global tl_out_t *out, const int rows,
                                                      const int cols, const long gx, const long gy,
@@ -121,6 +110,31 @@ static __attribute__((noinline)) void _tl_grid_block(__global tl_out_t *out, con
     }
 }
 
+__kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
+                         const long gx, const long gy, const coord_t x0, const coord_t y0,
+                         const coord_t dx, const coord_t dy, TL_GRAPH_PARAMS)
+{
+    _tl_grid_block(out, rows, cols, gx, gy, x0, y0, dx, dy, get_global_id(0), get_global_id(1),
+                   TL_GRAPH_ARGS);
+}
+
+#else  // TL_ENTRY_POINTS
+
+// The TL_W * TL_FIELD_ROWS points from index i0.
+TL_INLINE void _tl_points_cell(__global tl_out_t *out, __global const coord_t *xs,
+                              __global const coord_t *ys, const int i0, TL_GRAPH_PARAMS)
+{
+    coordv px[TL_FIELD_ROWS], py[TL_FIELD_ROWS];
+    for (int i = 0; i < TL_FIELD_ROWS; ++i) {
+        px[i] = TL_VLOAD(xs + i0 + i * TL_W);
+        py[i] = TL_VLOAD(ys + i0 + i * TL_W);
+    }
+    realv v[TL_FIELD_ROWS * TL_CHANNELS];
+    tl_field(px, py, v, TL_GRAPH_ARGS);
+    for (int i = 0; i < TL_FIELD_ROWS; ++i)
+        _tl_store(out, i0 + i * TL_W, TL_W, v + i * TL_CHANNELS);
+}
+
 static __attribute__((noinline)) void _tl_points_block(__global tl_out_t *out, const int n,
                                                        __global const coord_t *xs,
                                                        __global const coord_t *ys,
@@ -133,16 +147,10 @@ static __attribute__((noinline)) void _tl_points_block(__global tl_out_t *out, c
     }
 }
 
-__kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
-                         const long gx, const long gy, const coord_t x0, const coord_t y0,
-                         const coord_t dx, const coord_t dy, TL_GRAPH_PARAMS)
-{
-    _tl_grid_block(out, rows, cols, gx, gy, x0, y0, dx, dy, get_global_id(0), get_global_id(1),
-                   TL_GRAPH_ARGS);
-}
-
 __kernel void field_points(__global tl_out_t *out, const int n, __global const coord_t *xs,
                            __global const coord_t *ys, TL_GRAPH_PARAMS)
 {
     _tl_points_block(out, n, xs, ys, get_global_id(0), TL_GRAPH_ARGS);
 }
+
+#endif

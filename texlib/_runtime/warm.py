@@ -87,14 +87,15 @@ def _start_worker(platform: int, device: int, specs: Sequence[ProgramSpec]) -> s
     """A worker process of this Python, importing this texlib (a subprocess, not
     multiprocessing: nothing of the caller's ``__main__`` is run again)."""
     root = str(Path(__file__).resolve().parents[2])
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join(p for p in (root, env.get("PYTHONPATH")) if p)
+    # this texlib first, whatever the working directory holds
+    code = (
+        f"import sys; sys.path.insert(0, {root!r}); from texlib._runtime.warm import serve; serve()"
+    )
     worker = subprocess.Popen(
-        [sys.executable, "-c", "from texlib._runtime.warm import serve; serve()"],
+        [sys.executable, "-c", code],
         stdin=subprocess.PIPE,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
-        env=env,
     )
     assert worker.stdin is not None
     worker.stdin.write(pickle.dumps((platform, device, list(specs))))

@@ -55,12 +55,15 @@ __all__ = [
     "Val",
     "generate",
     "graph_params",
-    "kernels_for",
+    "kernel_for",
     "pack_arguments",
     "topo_order",
 ]
 
 PRECISIONS = ("float32", "fast", "float64")
+#: The entry points a program can hold (``kernels/field/entry.cl``): one per program, so a
+#: render builds no points kernel and a sample no grid kernel.
+ENTRIES = {"grid": "field_grid", "points": "field_points"}
 
 
 @dataclass(frozen=True)
@@ -172,6 +175,7 @@ class Generated:
 
     source: str
     options: tuple[str, ...]
+    entry: str  # "grid" or "points": the kernel the program holds (ENTRIES)
     arities: tuple[Arity, ...]  # per node of the graph, in topo_order
     channels: int
     width: int
@@ -279,6 +283,7 @@ def generate(
     precision: str,
     out_dtype: np.typing.DTypeLike,
     *,
+    entry: str = "grid",
     order: Sequence[Field] | None = None,
 ) -> Generated:
     """Return the :class:`Generated` program for ``root`` on a device with ``facts``.
@@ -293,6 +298,9 @@ def generate(
         Arithmetic mode (see ``Field.render``).
     out_dtype : numpy.dtype
         float32 or float64 (the latter only on fp64 devices).
+    entry : {"grid", "points"}
+        The kernel the program holds: ``field_grid`` (renders) or ``field_points``
+        (samples).
     order : list of Field, optional
         ``topo_order(root)`` if the caller already has it.
 
@@ -303,7 +311,7 @@ def generate(
         uses another node's arguments).
     """
     order = topo_order(root) if order is None else list(order)
-    key = (_structure(order), facts, precision, np.dtype(out_dtype).str)
+    key = (_structure(order), facts, precision, np.dtype(out_dtype).str, entry)
     with _lock:
         hit = _generated.get(key)
         if hit is not None:
@@ -365,6 +373,7 @@ def generate(
         f"#define TL_BLOCK_X {block_x}",
         f"#define TL_BLOCK_Y {block_y}",
         f"#define TL_BLOCK_POINTS {block_points}",
+        f"#define TL_ENTRY_POINTS {int(entry == 'points')}",
         "#pragma OPENCL FP_CONTRACT OFF",
         # relaxed math ignores the pragma above; these keep each operation's rounding even
         # in "fast" mode, where a noise's one-cell and per-lane paths (common/lattice.cl)
@@ -397,6 +406,7 @@ def generate(
     generated = Generated(
         source=inline_includes("\n".join(head), "<generated field>"),
         options=options,
+        entry=entry,
         arities=tuple(arities),
         channels=channels,
         width=width,
@@ -469,8 +479,9 @@ def points_local_size(facts: DeviceFacts) -> tuple[int] | None:
 
 
 def program_spec(gen: Generated) -> ProgramSpec:
-    """``gen`` as a program to build, with ``field_grid``'s first launch (what a render
-    compiles)."""
+    """``gen`` as a program to build, with its kernel's first launch (what a render or a
+    sample compiles)."""
+    local = grid_local_size(gen.facts) if gen.entry == "grid" else points_local_size(gen.facts)
     return ProgramSpec(
         source=gen.source,
         options=gen.options,
@@ -478,14 +489,17 @@ def program_spec(gen: Generated) -> ProgramSpec:
         scalar_types=scalar_types(
             real_double=gen.real_double, coord_double=gen.coord_dtype == np.float64
         ),
-        launches=(("field_grid", grid_local_size(gen.facts)),),
+        launches=((ENTRIES[gen.entry], local),),
     )
 
 
 _ORIGIN = "<generated field kernel>"
 
 
-def kernels_for(rt: Runtime, gen: Generated) -> dict[str, Kernel]:
-    """The kernels (``field_grid``, ``field_points``) of ``gen``, built once per context."""
+def kernel_for(rt: Runtime, gen: Generated) -> Kernel:
+    """The kernel of ``gen`` (``field_grid`` or ``field_points``), built once per context."""
     spec = program_spec(gen)
-    return rt.program(spec.source, spec.options, origin=spec.origin, scalar_types=spec.scalar_types)
+    kernels = rt.program(
+        spec.source, spec.options, origin=spec.origin, scalar_types=spec.scalar_types
+    )
+    return kernels[ENTRIES[gen.entry]]

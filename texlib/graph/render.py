@@ -27,10 +27,16 @@ MAX_SIDE = 1 << 16
 
 
 def compile_field(
-    field: Field, ctx: object, precision: str, dtype: np.typing.DTypeLike
+    field: Field,
+    ctx: object,
+    precision: str,
+    dtype: np.typing.DTypeLike,
+    *,
+    entry: str = "grid",
 ) -> tuple[Runtime, codegen.Generated, list[Field]]:
-    """Check ``precision`` and ``dtype``; return the runtime, the generated program and the
-    graph's nodes in order."""
+    """Check ``precision`` and ``dtype``; return the runtime, the generated program (of the
+    ``entry`` kernel: ``"grid"`` for renders, ``"points"`` for samples) and the graph's
+    nodes in order."""
     check_choice("precision", precision, codegen.PRECISIONS)
     try:
         dtype = np.dtype(dtype)
@@ -46,7 +52,8 @@ def compile_field(
             f"{facts.name!r} has none (use precision='float32', dtype=float32)"
         )
     order = codegen.topo_order(field)
-    return rt, codegen.generate(field, facts, precision, dtype, order=order), order
+    generated = codegen.generate(field, facts, precision, dtype, entry=entry, order=order)
+    return rt, generated, order
 
 
 def _grown(grid: AxisGrid, halo: int) -> AxisGrid:
@@ -94,7 +101,7 @@ def render(
     else:
         out = _check_out(out, out_shape, gen.out_dtype)
     coord = gen.coord_dtype.type
-    kernel = codegen.kernels_for(rt, gen)["field_grid"]
+    kernel = codegen.kernel_for(rt, gen)
     bx, by = codegen.field_block(gen.facts)
     with OutputBuffer(rt, out) as buf:
         kernel.launch(
@@ -126,7 +133,7 @@ def sample(
     """Evaluate ``field`` at points; see :meth:`texlib.Field.sample`."""
     xs, ys = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(y, np.float64))
     shape = xs.shape
-    rt, gen, order = compile_field(field, ctx, precision, np.float32)
+    rt, gen, order = compile_field(field, ctx, precision, np.float32, entry="points")
     n = xs.size
     per_item = gen.width * gen.rows  # points per cell
     padded = max(-(-n // per_item) * per_item, per_item)
@@ -138,7 +145,7 @@ def sample(
         flat[:n] = values.reshape(-1)
         coords.append(flat)
     out = aligned_empty((padded, gen.channels), np.float32)
-    kernel = codegen.kernels_for(rt, gen)["field_points"]
+    kernel = codegen.kernel_for(rt, gen)
     block = codegen.points_block(gen.facts)
     mf = cl.mem_flags
     with OutputBuffer(rt, out) as buf:
