@@ -389,6 +389,7 @@ def test_fast_mode_keeps_huge_coordinates_exact():
     assert_allclose(got, want, rtol=0, atol=1e-5)
 
 
+@pytest.mark.slow
 def test_fused_rows_give_the_bits_of_single_rows(monkeypatch):
     # On CPU devices a fractal of a lattice noise evaluates grid_rows rows in one octave
     # loop (codegen._fuses_rows); every row must come out as it does alone

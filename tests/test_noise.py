@@ -430,7 +430,14 @@ def _uniform_axis_fields():
 @pytest.mark.parametrize(
     "region", [(0.0, 0.0, 1.0, 1.0), (-3.7, -2.2, -1.1, 0.4), (1e8, 1e8, 1e8 + 0.5, 1e8 + 2)]
 )
-@pytest.mark.parametrize("precision", ["float32", "fast", "float64"])
+@pytest.mark.parametrize(
+    "precision",
+    [
+        "float32",
+        pytest.param("fast", marks=pytest.mark.slow),
+        pytest.param("float64", marks=pytest.mark.slow),
+    ],
+)
 def test_uniform_axes_give_the_per_lane_bits(region, precision):
     # A render's y (and a numeric z) is the same in every lane of a work-item; such an axis is
     # split, hashed and faded once by scalar twins of the vector code (common/lattice.cl).
@@ -494,7 +501,14 @@ def _check_one_cell_bits(field, region, precision="float32", render=True):
 @pytest.mark.parametrize(
     "region", [(0.0, 0.0, 1.0, 1.0), (-3.7, -2.2, -3.1, -1.5), (1e8, 1e8, 1e8 + 0.5, 1e8 + 2)]
 )
-@pytest.mark.parametrize("precision", ["float32", "fast", "float64"])
+@pytest.mark.parametrize(
+    "precision",
+    [
+        "float32",
+        pytest.param("fast", marks=pytest.mark.slow),
+        pytest.param("float64", marks=pytest.mark.slow),
+    ],
+)
 def test_one_cell_vectors_give_the_per_lane_bits(region, precision):
     # the case is real: most runs of 16 pixels lie in one cell of the first octave
     X, _ = _grid_points(region, False)
@@ -509,6 +523,7 @@ def test_one_cell_vectors_give_the_per_lane_bits(region, precision):
     [{"vector_width": 8}, {"vector_width": 1, "vector_width_double": 1, "grid_rows": 1}],
     ids=["8 lanes", "1 lane (GPU)"],
 )
+@pytest.mark.slow
 def test_vector_widths_give_the_same_bits(device):
     # 16 float lanes on AVX-512 look the gradients up by a permute and tabulate cells (noise/
     # gradient.cl), 8 lanes select them, 1 lane (a GPU's width) takes every axis as uniform:
@@ -532,6 +547,7 @@ def test_vector_widths_give_the_same_bits(device):
 @pytest.mark.parametrize(
     "device", [{"fp64": False}, {"vector_width": 8}, {"vector_width": 4, "fp64": False}]
 )
+@pytest.mark.slow
 def test_uniform_axes_on_other_devices(device):
     # devices without fp64 split float coordinates, and narrower vectors reduce the lanes'
     # comparison differently: their scalar twins must agree as well

@@ -111,6 +111,7 @@ def test_renders_match_brute_force(seed):
         assert_allclose(got, want, rtol=0, atol=ATOL)
 
 
+@pytest.mark.slow
 def test_millions_of_samples_at_full_jitter_have_no_mismatch():
     # the 3x3-search failure modes (F2 and edges wrong ~2e-4 of samples) would show here
     total = 0
@@ -194,7 +195,13 @@ def test_polygonal_metric_edges_match_brute_force(metric, jitter):
 
 @pytest.mark.parametrize(
     ("exponent", "jitter"),
-    [(1.1, 1.0), (1.5, 0.5), (3.0, 1.0), (3.0, 0.0), (8.0, 1.0), (30.0, 0.5), (30.0, 0.0)],
+    [
+        (3.0, 1.0),
+        *(
+            pytest.param(e, j, marks=pytest.mark.slow)  # the sweep: about a minute
+            for e, j in [(1.1, 1.0), (1.5, 0.5), (3.0, 0.0), (8.0, 1.0), (30.0, 0.5), (30.0, 0.0)]
+        ),
+    ],
 )
 def test_minkowski_edges_match_brute_force(exponent, jitter):
     # the reference solves 1025 lines across each bisector and refines every local minimum;
@@ -208,6 +215,7 @@ def test_minkowski_edges_match_brute_force(exponent, jitter):
     assert (want > 0.05).mean() > 0.5  # not a test of zeros
 
 
+@pytest.mark.slow
 def test_minkowski_edge_at_huge_coordinates_and_its_closed_form_cases():
     xs, ys = _points(150, spread=1.0, seed=60)
     kw = {"seed": 8, "metric": "minkowski", "exponent": 2.5}
