@@ -149,15 +149,31 @@ def _machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}"
 
 
+def _tree_label(tree: Path) -> str:
+    """A tree's commit (with ``+`` when its work tree differs), else its folder name."""
+    try:
+        head = subprocess.run(
+            ["git", "-C", str(tree), "rev-parse", "--short", "HEAD"],
+            capture_output=True, text=True, check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "-C", str(tree), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True, text=True, check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return tree.resolve().name
+    return head + ("+" if dirty else "")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="process pairs per graph (3)")
     parser.add_argument("--compare", type=Path, help="another texlib source tree to time too")
     parser.add_argument("--out", type=Path, default=HERE / "results" / "build.md")
     args = parser.parse_args(argv)
-    trees = {"this tree": ROOT}
+    trees = {_tree_label(ROOT): ROOT}
     if args.compare:
-        trees[f"{args.compare}"] = args.compare.resolve()
+        trees[_tree_label(args.compare)] = args.compare.resolve()
     results = measure(trees, args.repeats)
     text = markdown(results, _machine())
     print(text)
