@@ -121,8 +121,7 @@ class Kernel:
             if p.kind == "buffer":
                 if not isinstance(value, cl.MemoryObjectHolder):
                     raise TypeError(
-                        f"kernel {self.name}: {p.name} must be a buffer, got "
-                        f"{type(value).__name__}"
+                        f"kernel {self.name}: {p.name} must be a buffer, got {type(value).__name__}"
                     )
             elif p.kind == "local":
                 if not isinstance(value, cl.LocalMemory):

@@ -113,9 +113,7 @@ def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain
     return Fractal(kind, noise, octaves, lacunarity, gain)
 
 
-def fbm(
-    noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float = 0.5
-) -> Field:
+def fbm(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float = 0.5) -> Field:
     """Fractional Brownian motion: a normalised sum of octaves of ``noise``.
 
     ``fbm = sum_k gain**k n_k / sum_k gain**k`` where octave ``k`` evaluates the base at
@@ -174,9 +172,7 @@ def turbulence(
     return _fractal("turbulence", noise, octaves, lacunarity, gain)
 
 
-def ridged(
-    noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float = 0.5
-) -> Field:
+def ridged(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float = 0.5) -> Field:
     """Ridged noise: ``1 - |n|`` for one octave, a ridged multifractal for several.
 
     ``s_k = 1 - |n_k|``; ``r_0 = s_0``; ``r_k = s_k * clamp(2 r_{k-1}, 0, 1)`` (Musgrave's

@@ -94,9 +94,7 @@ class Generator(Field):
 
     def lattice_positions(self, em: Emitter, inputs: Sequence[Val], scale: str) -> list[str]:
         """Emit ``scale * at`` per axis in coordinate precision; return the variable names."""
-        return [
-            em.declare("coord", f"{em.as_coord(a.kind, a.exprs[0])} * {scale}") for a in inputs
-        ]
+        return [em.declare("coord", f"{em.as_coord(a.kind, a.exprs[0])} * {scale}") for a in inputs]
 
     def call(self, positions: Sequence[str], seed: str, period: str, extra: Sequence[str]) -> str:
         """The C expression evaluating this noise at lattice ``positions`` (a realv)."""

@@ -260,9 +260,7 @@ def mix(a: Field | float, b: Field | float, t: Field | float) -> Field:
     return _function("mix", a, b, t, names=("a", "b", "t"))
 
 
-def smoothstep(
-    edge0: Field | float, edge1: Field | float, a: Field | float
-) -> Field:
+def smoothstep(edge0: Field | float, edge1: Field | float, a: Field | float) -> Field:
     """Hermite step: 0 below ``edge0``, 1 above ``edge1``, ``3t^2 - 2t^3`` between."""
     return _function("smoothstep", edge0, edge1, a, names=("edge0", "edge1", "a"))
 

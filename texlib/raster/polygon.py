@@ -297,14 +297,10 @@ def fill_polygon(
             out[...] = canvas
         return out
     scalar = channels is None
-    cover = _cover(
-        rt, contours, rows, cols, evenodd, values[0] if scalar and out is None else 1.0
-    )
+    cover = _cover(rt, contours, rows, cols, evenodd, values[0] if scalar and out is None else 1.0)
     if out is None:
         return cover if scalar else cover[..., None] * values.astype(np.float32)
     cov = cover if scalar else cover[..., None]
     out *= 1 - cov
     out += cov * values.astype(np.float32)
     return out
-
-
