@@ -591,7 +591,7 @@ def test_interior_fill_with_float_tolerance_matches_skimage(connectivity):
 
 @pytest.mark.parametrize("connectivity", [4, 8])
 @pytest.mark.parametrize("channels", [None, 3])
-def test_boundary_fill_matches_the_digest_stack_algorithm(connectivity, channels):
+def test_boundary_fill_matches_the_lecture_stack_algorithm(connectivity, channels):
     rng = np.random.default_rng(connectivity + (channels or 0))
     for _ in range(6):
         shape = tuple(int(s) for s in rng.integers(1, 32, 2))

@@ -253,7 +253,7 @@ def test_mipmaps_levels_and_integers():
 
 
 @pytest.mark.parametrize("mode", MODES)
-def test_sample_bilinear_matches_the_digest_formula(mode):
+def test_sample_bilinear_matches_the_lecture_formula(mode):
     img = _img((7, 9), seed=8)
     rng = np.random.default_rng(9)
     u, v = rng.uniform(-3, 3, 2000), rng.uniform(-3, 3, 2000)
@@ -330,7 +330,7 @@ def test_bilinear_device_function_is_reusable_from_a_vector_program():
 # ---- planar mapping ------------------------------------------------------------------------------
 
 
-def test_planar_uv_is_the_digest_formula():
+def test_planar_uv_is_the_lecture_formula():
     pts = np.random.default_rng(15).uniform(-5, 5, (10, 2))
     u, v = resample.planar_uv(pts, (-5, -2, 5, 8), uv=(0.2, 0.0, 0.6, 2.0))
     assert_allclose(u, 0.2 + (pts[:, 0] + 5) / 10 * 0.4)

@@ -167,8 +167,8 @@ def _index_html(done, size):
 <style>body{{font-family:sans-serif;margin:2em}} figure{{display:inline-block;width:280px;
 vertical-align:top;margin:0 1em 2em 0}} code{{font-size:75%}}</style></head>
 <body><h1>texlib gallery</h1>
-<p>The panels of the lecture digest (section 3), each rendered by one fused OpenCL kernel;
-times are one {size}x{size} render after the kernel was built.</p>
+<p>The noise and formula panels of the lecture notes (docs/lectures.md), each rendered by
+one fused OpenCL kernel; times are one {size}x{size} render after the kernel was built.</p>
 {cards}
 </body></html>
 """
