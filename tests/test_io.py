@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import types
 from pathlib import Path
 
@@ -10,14 +9,8 @@ import numpy as np
 import OpenImageIO as oiio  # noqa: N813
 import pytest
 
-try:
-    from texlib import io as tio
-except ImportError:  # texlib/__init__.py missing or importing modules not written yet
-    _spec = importlib.util.spec_from_file_location(
-        "_texlib_io_under_test", Path(__file__).resolve().parents[1] / "texlib" / "io.py"
-    )
-    tio = importlib.util.module_from_spec(_spec)
-    _spec.loader.exec_module(tio)
+import texlib as tl
+from texlib import io as tio
 
 SHAPE = (13, 7)  # odd, non-square: catches swapped rows/cols
 CHANNELS = [1, 2, 3, 4]
@@ -412,3 +405,91 @@ def test_target_is_directory(tmp_path):
         tio.write_image(tmp_path / "d.png", np.zeros(SHAPE, np.uint8))
     assert _only(tmp_path) == ["d.png"]
     assert (tmp_path / "d.png").is_dir()
+
+
+# --------------------------------------------------------------------------- full disks
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 256 KiB tmpfs mounted at a fresh folder (needs root; skipped elsewhere)."""
+    import subprocess
+
+    mount_point = tmp_path / "small"
+    mount_point.mkdir()
+    done = subprocess.run(
+        ["mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", str(mount_point)],
+        capture_output=True,
+        check=False,
+    )
+    if done.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here: {done.stderr.decode().strip()}")
+    try:
+        yield mount_point
+    finally:
+        subprocess.run(["umount", str(mount_point)], check=False)
+
+
+@pytest.mark.parametrize("name", ["a.png", "a.tif", "a.exr"])
+def test_full_disk_keeps_old_file(small_disk, name):
+    target = small_disk / name
+    tio.write_image(target, _uints(np.uint8, 3, seed=7))
+    old = target.read_bytes()
+    noise = np.random.default_rng(1).random((400, 400, 3)).astype(np.float32)
+    with pytest.raises(OSError, match=r"a\.(png|tif|exr)"):
+        tio.write_image(target, noise, bits=16 if name.endswith(".png") else None)
+    assert target.read_bytes() == old
+    assert _only(small_disk) == [name]
+
+
+def test_truncating_writer_that_reports_success_keeps_old_file(tmp_path, monkeypatch):
+    # what OpenImageIO's PNG writer does on a full disk: success, and half a file
+    target = tmp_path / "a.png"
+    tio.write_image(target, _uints(np.uint8, 3, seed=7))
+    old = target.read_bytes()
+    real = tio._write_oiio
+
+    def truncating(final, tmp, data):
+        real(final, tmp, data)
+        size = tmp.stat().st_size
+        with open(tmp, "r+b") as f:
+            f.truncate(size // 2)
+
+    monkeypatch.setattr(tio, "_write_oiio", truncating)
+    with pytest.raises(tl.FileError, match="read back") as caught:
+        tio.write_image(target, _uints(np.uint8, 3, seed=8))
+    assert isinstance(caught.value, OSError)
+    monkeypatch.undo()
+    assert target.read_bytes() == old
+    assert _only(tmp_path) == ["a.png"]
+
+
+def test_writer_that_writes_other_pixels_keeps_old_file(tmp_path, monkeypatch):
+    target = tmp_path / "a.tif"
+    tio.write_image(target, _uints(np.uint8, 3, seed=7))
+    old = target.read_bytes()
+    real = tio._write_oiio
+    monkeypatch.setattr(tio, "_write_oiio", lambda final, tmp, data: real(final, tmp, data ^ 1))
+    with pytest.raises(tl.FileError, match="differ"):
+        tio.write_image(target, _uints(np.uint8, 3, seed=8))
+    monkeypatch.undo()
+    assert target.read_bytes() == old
+
+
+def test_failed_flush_keeps_old_file(tmp_path, monkeypatch):
+    import errno
+    import os
+
+    target = tmp_path / "a.exr"
+    tio.write_image(target, _unit_floats(3))
+    old = target.read_bytes()
+
+    def no_space(fd):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(tio.os, "fsync", no_space)
+    with pytest.raises(OSError, match="No space"):
+        tio.write_image(target, _unit_floats(4))
+    monkeypatch.undo()
+    assert target.read_bytes() == old
+    assert _only(tmp_path) == ["a.exr"]

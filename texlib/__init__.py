@@ -15,7 +15,17 @@ from __future__ import annotations
 
 from . import filters, io, raster, resample
 from ._runtime.context import clear_caches
-from .errors import DeviceError, GraphError, KernelBuildError, TexlibError
+from .errors import (
+    AllocationError,
+    ArgumentTypeError,
+    DeviceError,
+    FileError,
+    GraphError,
+    InvalidArgumentError,
+    KernelBuildError,
+    MissingFileError,
+    TexlibError,
+)
 from .generators import (
     bands,
     fbm,
@@ -67,11 +77,16 @@ from .raster import fill_polygon, fill_triangles, seed_fill
 __version__ = "0.1.0"
 
 __all__ = [
+    "AllocationError",
+    "ArgumentTypeError",
     "Border",
     "DeviceError",
     "Field",
+    "FileError",
     "GraphError",
+    "InvalidArgumentError",
     "KernelBuildError",
+    "MissingFileError",
     "TexlibError",
     "abs",
     "bands",

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from importlib.resources import files
 from pathlib import Path
 
+from .errors import InvalidArgumentError, MissingFileError
 from .graph.field import Field
 from .graph.precompile import precompile
 from .io import write_image
@@ -30,7 +31,7 @@ def gallery_dir() -> Path:
     for candidate in (repo, installed):
         if candidate.is_dir() and any(candidate.glob("[0-9]*.py")):
             return candidate
-    raise FileNotFoundError(f"gallery scripts not found in {repo} or {installed}")
+    raise MissingFileError(f"gallery scripts not found in {repo} or {installed}")
 
 
 def load_field(path) -> tuple[Field, str]:
@@ -46,7 +47,7 @@ def load_field(path) -> tuple[Field, str]:
     if not isinstance(field, Field):
         found = sorted(k for k, v in namespace.items() if isinstance(v, Field))
         hint = f" (Fields it defines: {', '.join(found)})" if found else ""
-        raise ValueError(f"{path}: define the texture as a variable named `field`{hint}")
+        raise InvalidArgumentError(f"{path}: define the texture as a variable named `field`{hint}")
     return field, (namespace.get("__doc__") or "").strip()
 
 

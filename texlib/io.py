@@ -15,7 +15,8 @@ There is no colour management: nothing is gamma-encoded or decoded, and alpha
 is never premultiplied or un-premultiplied (OpenImageIO would otherwise do
 that for PNG files, see ``oiio:UnassociatedAlpha``). A written file first goes to a
 hidden temporary file next to the target, which then replaces the target in
-one ``os.replace`` call, so readers never see a half-written image.
+one ``os.replace`` call once it has been flushed and read back intact, so readers never
+see a half-written image and a failed write (a full disk included) keeps the old file.
 
 Examples
 --------
@@ -38,6 +39,8 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 import OpenImageIO as oiio  # noqa: N813 (the name its own docs use)
+
+from .errors import ArgumentTypeError, FileError, InvalidArgumentError, MissingFileError
 
 __all__ = ["read_image", "write_image"]
 
@@ -87,16 +90,27 @@ def write_image(
 
     Raises
     ------
-    TypeError
-        If ``image`` has an unsupported dtype (bool, int64, complex, ...).
-    ValueError
-        If the extension is not supported, ``bits`` is not allowed for the
-        format, or ``image`` is empty, has the wrong number of dimensions or
-        channels, or holds NaN while an integer format is written.
-    FileNotFoundError
-        If the directory of ``path`` does not exist.
-    OSError
-        If OpenImageIO or the final rename fails (with OpenImageIO's message).
+    texlib.ArgumentTypeError
+        (a ``TypeError``) If ``image`` has an unsupported dtype (bool, int64,
+        complex, ...).
+    texlib.InvalidArgumentError
+        (a ``ValueError``) If the extension is not supported, ``bits`` is not
+        allowed for the format, or ``image`` is empty, has the wrong number of
+        dimensions or channels, or holds NaN while an integer format is written.
+    texlib.MissingFileError
+        (a ``FileNotFoundError``) If the directory of ``path`` does not exist.
+    texlib.FileError
+        (an ``OSError``) If OpenImageIO fails, or the new file does not read
+        back bit for bit (a full disk), with OpenImageIO's message. Any
+        ``OSError`` of the flush or the final rename is raised as it is. In
+        every case an existing file at ``path`` is left untouched.
+
+    Notes
+    -----
+    The new file is flushed to storage (``fsync``) and read back in full
+    before it replaces the old one: OpenImageIO's PNG writer reports success
+    on a full disk, so only reading the file proves it whole. This costs one
+    decode of the written image.
 
     Examples
     --------
@@ -110,7 +124,7 @@ def write_image(
     suffix = path.suffix.lower()
     if suffix not in _STORAGE:
         supported = ", ".join(sorted(_STORAGE))
-        raise ValueError(
+        raise InvalidArgumentError(
             f"unsupported image file extension {path.suffix!r} in {str(path)!r}; "
             f"supported extensions: {supported}"
         )
@@ -124,11 +138,13 @@ def write_image(
         else:
             bits = 16 if pixels.dtype.kind == "f" else pixels.dtype.itemsize * 8
     elif isinstance(bits, bool) or not isinstance(bits, (int, np.integer)) or bits not in allowed:
-        raise ValueError(f"bits must be one of {sorted(allowed)} for {suffix} files, got {bits!r}")
+        raise InvalidArgumentError(
+            f"bits must be one of {sorted(allowed)} for {suffix} files, got {bits!r}"
+        )
     data = np.ascontiguousarray(_convert(pixels, allowed[bits]))
 
     if not path.parent.is_dir():
-        raise FileNotFoundError(
+        raise MissingFileError(
             errno.ENOENT,
             "directory does not exist (write_image creates no directories)",
             str(path.parent),
@@ -136,7 +152,10 @@ def write_image(
     tmp = _reserve_temp(path)
     try:
         _write_oiio(path, tmp, data)
+        _sync(tmp)
+        _verify(path, tmp, data)
         os.replace(tmp, path)
+        _sync(path.parent)
     except BaseException:
         with contextlib.suppress(OSError):
             tmp.unlink()
@@ -166,12 +185,12 @@ def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike = None) -> 
 
     Raises
     ------
-    FileNotFoundError
-        If ``path`` does not exist.
-    OSError
-        If OpenImageIO cannot read the file (with its message).
-    ValueError
-        If ``dtype`` is neither ``None`` nor ``numpy.float32``.
+    texlib.MissingFileError
+        (a ``FileNotFoundError``) If ``path`` does not exist.
+    texlib.FileError
+        (an ``OSError``) If OpenImageIO cannot read the file (with its message).
+    texlib.InvalidArgumentError
+        (a ``ValueError``) If ``dtype`` is neither ``None`` nor ``numpy.float32``.
 
     Examples
     --------
@@ -189,15 +208,15 @@ def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike = None) -> 
         except TypeError:
             ok = False
         if not ok:
-            raise ValueError(f"dtype must be None or numpy.float32, got {dtype!r}")
+            raise InvalidArgumentError(f"dtype must be None or numpy.float32, got {dtype!r}")
     path = Path(path)
     if not path.exists():
-        raise FileNotFoundError(errno.ENOENT, "no such image file", str(path))
+        raise MissingFileError(errno.ENOENT, "no such image file", str(path))
     config = oiio.ImageSpec()
     config.attribute(_UNASSOCIATED, 1)
     inp = oiio.ImageInput.open(str(path), config)
     if inp is None:
-        raise OSError(f"cannot read image {str(path)!r}: {oiio.geterror() or 'unknown error'}")
+        raise FileError(f"cannot read image {str(path)!r}: {oiio.geterror() or 'unknown error'}")
     try:
         native = str(inp.spec().format)
         pixels = inp.read_image(native if native in ("uint8", "uint16") else "float")
@@ -205,7 +224,7 @@ def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike = None) -> 
     finally:
         inp.close()
     if pixels is None:
-        raise OSError(f"cannot read image {str(path)!r}: {message or 'unknown error'}")
+        raise FileError(f"cannot read image {str(path)!r}: {message or 'unknown error'}")
     if pixels.shape[-1] == 1:
         pixels = pixels.reshape(pixels.shape[:-1])
     if dtype is not None and pixels.dtype != np.float32:
@@ -220,15 +239,15 @@ def _check_image(image: np.ndarray) -> np.ndarray:
     image = np.asarray(image)
     if image.dtype.type not in _INPUT_DTYPES:
         names = ", ".join(np.dtype(t).name for t in _INPUT_DTYPES)
-        raise TypeError(f"image must have dtype {names}; got {image.dtype}")
+        raise ArgumentTypeError(f"image must have dtype {names}; got {image.dtype}")
     if image.ndim not in (2, 3):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"image must have shape (rows, cols) or (rows, cols, channels), got {image.shape}"
         )
     if image.size == 0:
-        raise ValueError(f"image must not be empty, got shape {image.shape}")
+        raise InvalidArgumentError(f"image must not be empty, got shape {image.shape}")
     if image.ndim == 3 and image.shape[2] > 4:
-        raise ValueError(f"image must have 1-4 channels, got {image.shape[2]}")
+        raise InvalidArgumentError(f"image must have 1-4 channels, got {image.shape[2]}")
     return image
 
 
@@ -242,7 +261,7 @@ def _convert(image: np.ndarray, target: type[np.generic]) -> np.ndarray:
     top = np.iinfo(target).max
     if image.dtype.kind == "f":
         if np.isnan(image).any():
-            raise ValueError("image contains NaN, which an integer format cannot store")
+            raise InvalidArgumentError("image contains NaN, which an integer format cannot store")
         scaled = image.astype(np.float64)  # float32 * 65535 is exact in float64
         np.clip(scaled, 0.0, 1.0, out=scaled)
         scaled *= top
@@ -264,7 +283,49 @@ def _reserve_temp(path: Path) -> Path:
         except FileExistsError:
             continue
         return tmp
-    raise FileExistsError(errno.EEXIST, "no free temporary file name", str(path))
+    raise FileError(errno.EEXIST, "no free temporary file name", str(path))
+
+
+def _sync(path: Path) -> None:
+    """Flush ``path`` (a file or a directory) to its storage; a full disk reports here."""
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    except OSError as err:
+        if path.is_dir() and err.errno in (errno.EINVAL, errno.EBADF):
+            return  # some file systems cannot sync a directory; the rename is still atomic
+        raise
+    finally:
+        os.close(fd)
+
+
+def _verify(final: Path, tmp: Path, data: np.ndarray) -> None:
+    """Read ``tmp`` back and compare it with ``data``, bit for bit.
+
+    Some writers (OpenImageIO's PNG writer) report success on a full disk and leave a
+    truncated file, so the only proof that the new file is whole is to read it.
+    """
+    config = oiio.ImageSpec()
+    config.attribute(_UNASSOCIATED, 1)
+    inp = oiio.ImageInput.open(str(tmp), config)
+    if inp is None:
+        message = oiio.geterror()
+        raise FileError(
+            f"the new {str(final)!r} could not be read back ({message or 'unknown error'}); "
+            "the disk may be full. The existing file, if any, is unchanged"
+        )
+    try:
+        back = inp.read_image(_OIIO_TYPE[data.dtype.type])
+        message = inp.geterror()
+    finally:
+        inp.close()
+    expected = data.reshape(data.shape[0], data.shape[1], -1)
+    if back is None or back.shape != expected.shape or back.tobytes() != expected.tobytes():
+        reason = message or "its pixels differ from those written"
+        raise FileError(
+            f"the new {str(final)!r} did not read back intact ({reason}); the disk may be "
+            "full. The existing file, if any, is unchanged"
+        )
 
 
 def _write_oiio(final: Path, tmp: Path, data: np.ndarray) -> None:
@@ -279,9 +340,9 @@ def _write_oiio(final: Path, tmp: Path, data: np.ndarray) -> None:
     # The temporary name ends in ".tmp", so the writer is picked by the final name.
     out = oiio.ImageOutput.create(str(final))
     if out is None:
-        raise OSError(f"OpenImageIO has no writer for {str(final)!r}: {oiio.geterror()}")
+        raise FileError(f"OpenImageIO has no writer for {str(final)!r}: {oiio.geterror()}")
     if not out.open(str(tmp), spec):
-        raise OSError(f"OpenImageIO could not open {str(tmp)!r}: {out.geterror()}")
+        raise FileError(f"OpenImageIO could not open {str(tmp)!r}: {out.geterror()}")
     ok = False
     try:
         ok = bool(out.write_image(data))
@@ -289,4 +350,4 @@ def _write_oiio(final: Path, tmp: Path, data: np.ndarray) -> None:
         ok = bool(out.close()) and ok
         message = out.geterror()  # always fetched: OIIO complains about unread errors
     if not ok:
-        raise OSError(f"OpenImageIO could not write {str(final)!r}: {message or 'unknown error'}")
+        raise FileError(f"OpenImageIO could not write {str(final)!r}: {message or 'unknown error'}")

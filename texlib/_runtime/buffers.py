@@ -14,10 +14,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pyopencl as cl
 
+from .memory import check_memory
+
 if TYPE_CHECKING:
     from .context import Runtime
 
-__all__ = ["OutputBuffer", "aligned_empty", "copied_buffer", "host_buffer"]
+__all__ = ["OutputBuffer", "aligned_empty", "copied_buffer", "host_buffer", "new_output"]
 
 
 def aligned_empty(
@@ -31,6 +33,21 @@ def aligned_empty(
     raw = (np.zeros if zeroed else np.empty)(nbytes + align, np.uint8)
     start = -raw.ctypes.data % align
     return raw[start : start + nbytes].view(dtype).reshape(shape)
+
+
+def new_output(
+    rt: Runtime,
+    what: str,
+    shape: tuple[int, ...],
+    dtype: np.typing.DTypeLike,
+    *,
+    zeroed: bool = False,
+) -> np.ndarray:
+    """:func:`aligned_empty` for an operation's output, refused with an
+    :class:`~texlib.AllocationError` first when the device or the host cannot hold it."""
+    nbytes = int(np.prod(shape, dtype=np.int64)) * np.dtype(dtype).itemsize
+    check_memory(rt.facts, what, outputs=[nbytes])
+    return aligned_empty(shape, dtype, zeroed=zeroed)
 
 
 def host_buffer(context: cl.Context, array: np.ndarray) -> cl.Buffer:

@@ -23,8 +23,10 @@ from dataclasses import dataclass
 import numpy as np
 import pyopencl as cl
 
+from ..errors import ArgumentTypeError
 from .device import DeviceFacts, apply_simulation, default_context, device_facts
 from .launch import Kernel
+from .memory import check_memory
 from .programs import build_program, load_source
 
 __all__ = ["ContextCache", "Runtime", "clear_caches", "on_clear_caches", "runtime"]
@@ -91,6 +93,7 @@ class ContextCache:
         page fault per 4 KiB on CPU devices); callers hold :attr:`scratch_lock`. Buffers
         above 256 MiB are not kept."""
         nbytes = max(int(nbytes), 16)
+        check_memory(apply_simulation(self.facts), f"scratch buffer {name!r}", scratch=[nbytes])
         context = self.queue.context
         if nbytes > _SCRATCH_KEEP:
             return cl.Buffer(context, cl.mem_flags.READ_WRITE, nbytes)
@@ -213,7 +216,7 @@ def runtime(ctx: cl.Context | cl.CommandQueue | Runtime | None = None) -> Runtim
                 setattr(ctx, _QUEUE_ATTRIBUTE, cache)
         return Runtime(ctx, cache)
     if not isinstance(ctx, cl.Context):
-        raise TypeError(
+        raise ArgumentTypeError(
             f"ctx must be a pyopencl.Context, a pyopencl.CommandQueue or None, "
             f"got {type(ctx).__name__}"
         )

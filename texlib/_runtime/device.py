@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import pyopencl as cl
 
-from ..errors import DeviceError
+from ..errors import ArgumentTypeError, DeviceError
 
 __all__ = [
     "DeviceFacts",
@@ -69,6 +69,9 @@ class DeviceFacts:
         Pixel rows per work-item of the grid kernel: 4 on CPU devices, 1 elsewhere. On a CPU
         the rows share their x-only work and give the out-of-order core independent
         evaluations to overlap (figures in ``docs/performance.md``).
+    max_alloc_bytes, global_mem_bytes : int
+        The largest single buffer and the total memory of the device, in bytes; texlib
+        refuses larger operations before allocating anything.
     """
 
     name: str
@@ -82,6 +85,8 @@ class DeviceFacts:
     grid_local_size: tuple[int, ...] | None
     points_local_size: tuple[int, ...] | None
     grid_rows: int
+    max_alloc_bytes: int
+    global_mem_bytes: int
 
 
 def list_devices() -> list[tuple[int, int, str, str]]:
@@ -183,6 +188,8 @@ def device_facts(device: cl.Device) -> DeviceFacts:
         grid_local_size=(4, 4) if cpu else None,
         points_local_size=(16,) if cpu else None,
         grid_rows=4 if cpu else 1,
+        max_alloc_bytes=int(device.max_mem_alloc_size),
+        global_mem_bytes=int(device.global_mem_size),
     )
 
 
@@ -221,7 +228,7 @@ def simulate_device(**changes: object) -> Iterator[None]:
     fields = {f.name for f in dataclasses.fields(DeviceFacts)}
     unknown = sorted(set(changes) - fields)
     if unknown:
-        raise TypeError(
+        raise ArgumentTypeError(
             f"simulate_device: {', '.join(unknown)} not DeviceFacts attributes "
             f"({', '.join(sorted(fields))})"
         )

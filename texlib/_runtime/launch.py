@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import pyopencl as cl
 
-from ..errors import TexlibError
+from ..errors import ArgumentTypeError, InvalidArgumentError, TexlibError
 
 __all__ = ["Kernel", "Param"]
 
@@ -103,7 +103,7 @@ class Kernel:
         missing = [p.name for p in self.params if p.name not in args]
         unknown = sorted(set(args) - names)
         if missing or unknown:
-            raise TypeError(
+            raise ArgumentTypeError(
                 f"kernel {self.name}: "
                 + "; ".join(
                     part
@@ -120,12 +120,12 @@ class Kernel:
             value = args[p.name]
             if p.kind == "buffer":
                 if not isinstance(value, cl.MemoryObjectHolder):
-                    raise TypeError(
+                    raise ArgumentTypeError(
                         f"kernel {self.name}: {p.name} must be a buffer, got {type(value).__name__}"
                     )
             elif p.kind == "local":
                 if not isinstance(value, cl.LocalMemory):
-                    raise TypeError(
+                    raise ArgumentTypeError(
                         f"kernel {self.name}: {p.name} must be pyopencl.LocalMemory, got "
                         f"{type(value).__name__}"
                     )
@@ -133,7 +133,7 @@ class Kernel:
                 try:
                     value = p.dtype.type(value)
                 except (OverflowError, TypeError, ValueError) as err:
-                    raise ValueError(
+                    raise InvalidArgumentError(
                         f"kernel {self.name}: {p.name}={value!r} is not a {p.dtype}: {err}"
                     ) from None
             values.append(value)

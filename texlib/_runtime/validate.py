@@ -6,6 +6,8 @@ import math
 import numbers
 import operator
 
+from ..errors import ArgumentTypeError, InvalidArgumentError
+
 __all__ = ["check_choice", "check_int", "check_real", "check_shape"]
 
 
@@ -20,7 +22,9 @@ def check_real(name, value, *, low=None, high=None, low_open=False, high_open=Fa
         If it is not finite or lies outside ``[low, high]`` (open ends as flagged).
     """
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
+        raise ArgumentTypeError(
+            f"{name} must be a real number, got {type(value).__name__} {value!r}"
+        )
     value = float(value)
     lo = "(" if low_open else "["
     hi = ")" if high_open else "]"
@@ -31,22 +35,22 @@ def check_real(name, value, *, low=None, high=None, low_open=False, high_open=Fa
     if high is not None:
         bad = bad or value > high or (high_open and value == high)
     if bad:
-        raise ValueError(f"{name} must be finite and in {allowed}, got {value!r}")
+        raise InvalidArgumentError(f"{name} must be finite and in {allowed}, got {value!r}")
     return value
 
 
 def check_int(name, value, *, low=None, high=None):
     """Return ``value`` as a Python int in ``[low, high]``, else raise TypeError/ValueError."""
     if isinstance(value, bool):
-        raise TypeError(f"{name} must be an integer, got bool {value!r}")
+        raise ArgumentTypeError(f"{name} must be an integer, got bool {value!r}")
     try:
         value = operator.index(value)
     except TypeError:
-        raise TypeError(
+        raise ArgumentTypeError(
             f"{name} must be an integer, got {type(value).__name__} {value!r}"
         ) from None
     if (low is not None and value < low) or (high is not None and value > high):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{name} must be an integer in [{'-inf' if low is None else low}, "
             f"{'inf' if high is None else high}], got {value!r}"
         )
@@ -57,7 +61,7 @@ def check_choice(name, value, choices):
     """Return ``value`` if it is one of ``choices``, else raise ValueError listing them."""
     if value not in choices:
         listed = ", ".join(repr(c) for c in choices)
-        raise ValueError(f"{name} must be one of {listed}, got {value!r}")
+        raise InvalidArgumentError(f"{name} must be one of {listed}, got {value!r}")
     return value
 
 
@@ -74,7 +78,7 @@ def check_shape(name, shape, *, max_side=1 << 16):
     try:
         rows, cols = shape
     except (TypeError, ValueError):
-        raise TypeError(f"{name} must be a pair (rows, cols), got {shape!r}") from None
+        raise ArgumentTypeError(f"{name} must be a pair (rows, cols), got {shape!r}") from None
     rows = check_int(f"{name}[0] (rows)", rows, low=1, high=max_side)
     cols = check_int(f"{name}[1] (cols)", cols, low=1, high=max_side)
     return rows, cols

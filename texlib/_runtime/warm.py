@@ -20,6 +20,7 @@ from pathlib import Path
 
 import pyopencl as cl
 
+from ..errors import InvalidArgumentError
 from .context import Runtime
 from .launch import Kernel
 from .programs import build_program
@@ -47,7 +48,7 @@ def device_index(device: cl.Device) -> tuple[int, int]:
         for d, other in enumerate(platform.get_devices()):
             if other == device:
                 return p, d
-    raise ValueError(f"device {device.name!r} is not among the platforms' devices")
+    raise InvalidArgumentError(f"device {device.name!r} is not among the platforms' devices")
 
 
 def _dummy(kernel: Kernel, context: cl.Context) -> dict[str, object]:

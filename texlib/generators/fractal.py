@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from .._runtime.validate import check_int, check_real
+from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.codegen import Emitter, Val
 from ..graph.field import Arity, Field, Packed, Refs, RowFusion
 from .lattice import Generator
@@ -98,7 +99,7 @@ class Fractal(Field):
 
 def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain: object) -> Field:
     if not isinstance(noise, Generator) or noise.channels != 1:
-        raise TypeError(
+        raise ArgumentTypeError(
             f"noise must be a 1-channel field made by a texlib generator (perlin, "
             f"value_noise, white_noise, voronoi), got {noise!r}"
         )
@@ -106,7 +107,7 @@ def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain
     lacunarity = check_real("lacunarity", lacunarity, low=0, low_open=True)
     gain = check_real("gain", gain, low=0, low_open=True)
     if noise.tileable and not lacunarity.is_integer():
-        raise ValueError(
+        raise InvalidArgumentError(
             f"lacunarity must be an integer when the noise is tileable (each octave's period "
             f"is scale * lacunarity**k), got {lacunarity!r}"
         )

@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from .._runtime.validate import check_int, check_real
+from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.codegen import Emitter, Val
 from ..graph.field import Arity, Field, Packed, Refs
 from ..graph.ops import as_field, coords
@@ -30,9 +31,9 @@ def check_lattice(scale: object, seed: object, tileable: object) -> tuple[float,
     scale = check_real("scale", scale, low=0, low_open=True)
     seed = check_seed(seed)
     if not isinstance(tileable, bool):
-        raise TypeError(f"tileable must be True or False, got {tileable!r}")
+        raise ArgumentTypeError(f"tileable must be True or False, got {tileable!r}")
     if tileable and (not scale.is_integer() or scale > _MAX_PERIOD):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"scale must be an integer in [1, {_MAX_PERIOD}] when tileable=True (the tile "
             f"period is scale lattice cells), got {scale!r}"
         )
@@ -45,14 +46,16 @@ def check_at(at: object, *, dims: Sequence[int] = (2, 3)) -> tuple[Field, ...]:
         return coords()
     shapes = " or ".join("(" + ", ".join(f"f{a}" for a in "xyz"[:d]) + ")" for d in dims)
     if isinstance(at, Field) or not isinstance(at, (tuple, list)):
-        raise TypeError(f"at must be a tuple {shapes} of fields or numbers, got {at!r}")
+        raise ArgumentTypeError(f"at must be a tuple {shapes} of fields or numbers, got {at!r}")
     if len(at) not in dims:
         listed = " or ".join(str(d) for d in dims)
-        raise ValueError(f"at must have {listed} components, got {len(at)}")
+        raise InvalidArgumentError(f"at must have {listed} components, got {len(at)}")
     fields = tuple(as_field(a, f"at[{i}]") for i, a in enumerate(at))
     for i, f in enumerate(fields):
         if f.channels != 1:
-            raise ValueError(f"at[{i}] must be a 1-channel field, got {f.channels} channels")
+            raise InvalidArgumentError(
+                f"at[{i}] must be a 1-channel field, got {f.channels} channels"
+            )
     return fields
 
 

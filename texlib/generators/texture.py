@@ -7,6 +7,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .._runtime.validate import check_real
+from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.codegen import Emitter, Val
 from ..graph.field import Arity, Field, Packed, Refs
 from ..graph.ops import as_field, coords
@@ -103,17 +104,19 @@ def texture(
     """
     array = np.asarray(image)
     if array.dtype.kind not in "fu":
-        raise TypeError(f"image must be a float, uint8 or uint16 array, got {array.dtype}")
+        raise ArgumentTypeError(f"image must be a float, uint8 or uint16 array, got {array.dtype}")
     if array.ndim == 2:
         array = array[:, :, None]
     if array.ndim != 3 or not 1 <= array.shape[2] <= 4 or 0 in array.shape:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"image must be (rows, cols) or (rows, cols, 1-4 channels) and non-empty, got "
             f"shape {np.shape(image)}"
         )
     if array.dtype.kind == "u":
         if array.dtype not in (np.uint8, np.uint16):
-            raise TypeError(f"image must be a float, uint8 or uint16 array, got {array.dtype}")
+            raise ArgumentTypeError(
+                f"image must be a float, uint8 or uint16 array, got {array.dtype}"
+            )
         array = array.astype(np.float32) / np.iinfo(array.dtype).max
     array = np.ascontiguousarray(array, dtype=np.float32)
     mode = border_mode(mode)
@@ -122,9 +125,9 @@ def texture(
         at = coords()
     else:
         if not isinstance(at, (tuple, list)) or len(at) != 2:
-            raise ValueError(f"at must be a pair (u, v) of fields or numbers, got {at!r}")
+            raise InvalidArgumentError(f"at must be a pair (u, v) of fields or numbers, got {at!r}")
         at = tuple(as_field(a, f"at[{i}]") for i, a in enumerate(at))
         for i, a in enumerate(at):
             if a.channels != 1:
-                raise ValueError(f"at[{i}] must be a 1-channel field, got {a.channels}")
+                raise InvalidArgumentError(f"at[{i}] must be a 1-channel field, got {a.channels}")
     return Texture(array, mode, cval, tuple(at))

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from enum import IntEnum
 
 from .._runtime.validate import check_choice, check_real
+from ..errors import InvalidArgumentError
 from ..graph.codegen import Emitter, Val
 from ..graph.field import Field, Refs, RowFusion
 from .lattice import Generator, check_at, check_lattice
@@ -214,7 +215,7 @@ def voronoi(
     check_choice("output", output, tuple(_OUTPUTS))
     if output == "edge" and metric == "minkowski":
         if not 1 <= exponent <= _EDGE_MAX_EXPONENT:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"output='edge' with metric='minkowski' needs exponent in [1, "
                 f"{_EDGE_MAX_EXPONENT}] (below 1 the distance breaks the triangle inequality "
                 "that the edge's bounds rest on; above, use metric='chebyshev'); "

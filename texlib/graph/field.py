@@ -37,6 +37,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..errors import ArgumentTypeError
+
 if TYPE_CHECKING:
     import pyopencl as cl
 
@@ -169,7 +171,7 @@ class Field:
         return ops.Op("abs", (self,))
 
     def __bool__(self) -> bool:
-        raise TypeError(
+        raise ArgumentTypeError(
             "a Field has no truth value (it is a lazy texture); use texlib.minimum/maximum/"
             "clamp instead of Python's min/max/if"
         )

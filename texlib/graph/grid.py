@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from .._runtime.validate import check_real
+from ..errors import ArgumentTypeError, InvalidArgumentError
 
 __all__ = ["AxisGrid", "axis_grid", "check_region"]
 
@@ -71,10 +72,14 @@ def check_region(region):
     try:
         values = tuple(region)
     except TypeError:
-        raise TypeError(f"region must be a tuple (x0, y0, x1, y1), got {region!r}") from None
+        raise ArgumentTypeError(
+            f"region must be a tuple (x0, y0, x1, y1), got {region!r}"
+        ) from None
     if len(values) != 4:
-        raise TypeError(f"region must be a tuple (x0, y0, x1, y1), got {region!r}")
+        raise ArgumentTypeError(f"region must be a tuple (x0, y0, x1, y1), got {region!r}")
     x0, y0, x1, y1 = (check_real(f"region[{i}]", v) for i, v in enumerate(values))
     if not (x1 > x0 and y1 > y0):
-        raise ValueError(f"region must have x1 > x0 and y1 > y0, got (x0, y0, x1, y1) = {values!r}")
+        raise InvalidArgumentError(
+            f"region must have x1 > x0 and y1 > y0, got (x0, y0, x1, y1) = {values!r}"
+        )
     return (x0, y0, x1, y1)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numbers
 from collections.abc import Sequence
 
+from ..errors import ArgumentTypeError, InvalidArgumentError
 from .codegen import Emitter, Val
 from .field import Arity, Field, Packed, Refs
 
@@ -51,7 +52,7 @@ def as_field(value: object, name: str = "value") -> Field:
         return value
     if _is_number(value):
         return Const(float(value))
-    raise TypeError(f"{name} must be a Field or a real number, got {type(value).__name__}")
+    raise ArgumentTypeError(f"{name} must be a Field or a real number, got {type(value).__name__}")
 
 
 class Coord(Field):
@@ -119,7 +120,7 @@ def _broadcast_channels(op: str, fields: Sequence[Field], names: Sequence[str]) 
     channels = {f.channels for f in fields} - {1}
     if len(channels) > 1:
         listed = ", ".join(f"{n} has {f.channels}" for n, f in zip(names, fields, strict=True))
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{op}: fields of mismatched channels ({listed}); channel counts must be equal or 1"
         )
     return channels.pop() if channels else 1
@@ -276,5 +277,5 @@ def stack(*fields: Field | float) -> Field:
     items = [as_field(f, f"fields[{i}]") for i, f in enumerate(fields)]
     total = sum(f.channels for f in items)
     if not 2 <= total <= 4:
-        raise ValueError(f"fields: stack needs 2-4 channels in all, got {total}")
+        raise InvalidArgumentError(f"fields: stack needs 2-4 channels in all, got {total}")
     return Stack(items)

@@ -9,6 +9,7 @@ import numpy as np
 from .._runtime.context import runtime
 from .._runtime.validate import check_int
 from .._runtime.warm import build_programs
+from ..errors import ArgumentTypeError
 from . import codegen
 from .field import Field
 from .render import compile_field
@@ -69,7 +70,9 @@ def precompile(
     specs = []
     for i, field in enumerate(fields):
         if not isinstance(field, Field):
-            raise TypeError(f"fields[{i}] must be a texlib Field, got {type(field).__name__}")
+            raise ArgumentTypeError(
+                f"fields[{i}] must be a texlib Field, got {type(field).__name__}"
+            )
         _, gen, _ = compile_field(field, rt, precision, dtype)
         if not rt.cache.built(gen.source, gen.options):
             specs.append(codegen.program_spec(gen))

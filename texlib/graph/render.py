@@ -15,7 +15,9 @@ import pyopencl as cl
 
 from .._runtime.buffers import OutputBuffer, aligned_empty
 from .._runtime.context import Runtime, runtime
+from .._runtime.memory import check_memory, opencl_operation
 from .._runtime.validate import check_choice, check_int, check_shape
+from ..errors import ArgumentTypeError, InvalidArgumentError
 from . import codegen
 from .field import Field
 from .grid import AxisGrid, axis_grid, check_region
@@ -41,13 +43,15 @@ def compile_field(
     try:
         dtype = np.dtype(dtype)
     except TypeError:
-        raise TypeError(f"dtype must be numpy.float32 or numpy.float64, got {dtype!r}") from None
+        raise ArgumentTypeError(
+            f"dtype must be numpy.float32 or numpy.float64, got {dtype!r}"
+        ) from None
     if dtype not in (np.float32, np.float64):
-        raise TypeError(f"dtype must be numpy.float32 or numpy.float64, got {dtype}")
+        raise ArgumentTypeError(f"dtype must be numpy.float32 or numpy.float64, got {dtype}")
     rt = runtime(ctx)
     facts = rt.facts
     if not facts.fp64 and (precision == "float64" or dtype == np.float64):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"precision='float64' and dtype=float64 need a device with fp64; "
             f"{facts.name!r} has none (use precision='float32', dtype=float32)"
         )
@@ -69,13 +73,14 @@ def _check_out(out: np.ndarray, shape: tuple[int, ...], dtype: np.dtype) -> np.n
         and out.flags.c_contiguous
         and out.flags.writeable
     ):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"out must be a writeable C-contiguous {dtype} array of shape {shape}, got "
             f"{getattr(out, 'dtype', type(out).__name__)} {getattr(out, 'shape', '')}"
         )
     return out
 
 
+@opencl_operation("Field.render")
 def render(
     field: Field,
     shape: tuple[int, int],
@@ -97,9 +102,12 @@ def render(
     rows, cols = rows + 2 * halo, cols + 2 * halo
     out_shape = (rows, cols) if gen.channels == 1 else (rows, cols, gen.channels)
     if out is None:
+        nbytes = rows * cols * gen.channels * gen.out_dtype.itemsize
+        check_memory(rt.facts, f"{rows}x{cols} render", outputs=[nbytes])
         out = aligned_empty(out_shape, gen.out_dtype)
     else:
         out = _check_out(out, out_shape, gen.out_dtype)
+        check_memory(rt.facts, f"{rows}x{cols} render", inputs=[out.nbytes])
     coord = gen.coord_dtype.type
     kernel = codegen.kernel_for(rt, gen)
     bx, by = codegen.field_block(gen.facts)
@@ -122,6 +130,7 @@ def render(
     return out
 
 
+@opencl_operation("Field.sample")
 def sample(
     field: Field,
     x: np.typing.ArrayLike,
@@ -138,7 +147,14 @@ def sample(
     per_item = gen.width * gen.rows  # points per cell
     padded = max(-(-n // per_item) * per_item, per_item)
     if padded >= 2**31:
-        raise ValueError(f"x, y: at most {2**31 - 1 - per_item} points per call, got {n}")
+        raise InvalidArgumentError(f"x, y: at most {2**31 - 1 - per_item} points per call, got {n}")
+    coord_bytes = padded * gen.coord_dtype.itemsize
+    check_memory(
+        rt.facts,
+        f"sample of {n} points",
+        outputs=[padded * gen.channels * 4, coord_bytes, coord_bytes],
+        scratch=[coord_bytes, coord_bytes],
+    )
     coords = []
     for values in (xs, ys):
         flat = np.zeros(padded, gen.coord_dtype)
@@ -176,5 +192,5 @@ def show_source(field: Field, *, precision: str = "float32", ctx: object = None)
     True
     """
     if not isinstance(field, Field):
-        raise TypeError(f"field must be a texlib Field, got {type(field).__name__}")
+        raise ArgumentTypeError(f"field must be a texlib Field, got {type(field).__name__}")
     return compile_field(field, ctx, precision, np.float32)[1].source

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._runtime.context import Runtime
+from ..errors import ArgumentTypeError, InvalidArgumentError
 
 __all__ = ["DTYPES", "MAX_SIDE", "check_array", "planes_of", "to_layout", "work_dtype"]
 
@@ -26,21 +27,21 @@ def check_array(image: object, name: str = "image") -> np.ndarray:
         if isinstance(image, (list, tuple)):
             image = np.asarray(image)
         else:
-            raise TypeError(
+            raise ArgumentTypeError(
                 f"{name} must be a numpy array or a texlib Field, got {type(image).__name__}"
             )
     if image.dtype not in DTYPES:
         listed = ", ".join(str(d) for d in DTYPES)
-        raise TypeError(f"{name} must have dtype {listed}; got {image.dtype}")
+        raise ArgumentTypeError(f"{name} must have dtype {listed}; got {image.dtype}")
     if image.ndim not in (2, 3):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{name} must be 2-D (rows, cols) or 3-D (rows, cols, channels), got shape "
             f"{image.shape}"
         )
     if min(image.shape) < 1:
-        raise ValueError(f"{name} must not be empty, got shape {image.shape}")
+        raise InvalidArgumentError(f"{name} must not be empty, got shape {image.shape}")
     if max(image.shape[:2]) > MAX_SIDE:
-        raise ValueError(f"{name}: sides must be at most {MAX_SIDE}, got {image.shape}")
+        raise InvalidArgumentError(f"{name}: sides must be at most {MAX_SIDE}, got {image.shape}")
     return image
 
 

@@ -25,6 +25,8 @@ import enum
 
 import numpy as np
 
+from ..errors import InvalidArgumentError
+
 __all__ = ["MODES", "Border", "border_index", "border_mode"]
 
 
@@ -75,12 +77,12 @@ def border_mode(mode: object) -> Border:
         if key in MODES:
             return Border[key.upper()]
         if key in _ALIASES:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"mode={mode!r} is not a texlib mode name; texlib uses scipy.ndimage's names: "
                 f"use {_ALIASES[key]}"
             )
     listed = ", ".join(repr(m) for m in MODES)
-    raise ValueError(f"mode must be one of {listed}, got {mode!r}")
+    raise InvalidArgumentError(f"mode must be one of {listed}, got {mode!r}")
 
 
 def border_index(index: np.typing.ArrayLike, n: int, mode: object) -> np.ndarray:

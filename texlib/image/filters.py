@@ -35,10 +35,12 @@ from dataclasses import dataclass
 import numpy as np
 import pyopencl as cl
 
-from .._runtime.buffers import OutputBuffer, aligned_empty, copied_buffer, host_buffer
+from .._runtime.buffers import OutputBuffer, copied_buffer, host_buffer, new_output
 from .._runtime.context import Runtime, runtime
 from .._runtime.launch import Kernel
+from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_int, check_real
+from ..errors import InvalidArgumentError
 from .arrays import to_layout
 from .border import MODES, Border, border_index, border_mode
 from .sources import Source, source_of
@@ -108,7 +110,9 @@ def _pair(name, value, check):
     if isinstance(value, (tuple, list, np.ndarray)):
         values = tuple(value)
         if len(values) != 2:
-            raise ValueError(f"{name} must be a number or a pair (rows, cols), got {value!r}")
+            raise InvalidArgumentError(
+                f"{name} must be a number or a pair (rows, cols), got {value!r}"
+            )
         return tuple(check(f"{name}[{i}]", v) for i, v in enumerate(values))
     return (check(name, value), check(name, value))
 
@@ -179,7 +183,7 @@ def _correlate(
     th = tiles.tile_rows
     stage_bytes = (th + ny - 1) * pitch * work.itemsize
     mid_bytes = th * pitch * work.itemsize
-    out = aligned_empty((planes, rows, cols), work)
+    out = new_output(rt, "filter output", (planes, rows, cols), work)
     in_buf = host_buffer(rt.context, src.planes)
     wy_buf, wx_buf = copied_buffer(rt.context, wy), copied_buffer(rt.context, wx)
     common = {"src": in_buf, "rows": in_rows, "cols": in_cols, "mode": int(mode), "cval": cval}
@@ -209,7 +213,7 @@ def _correlate(
         return out
     # Fallback: axis 0 into an intermediate as wide as the input, then axis 1.
     kernel = kernels["correlate1d_grid"]
-    mid = aligned_empty((planes, rows, in_cols), work)
+    mid = new_output(rt, "filter's first pass", (planes, rows, in_cols), work)
     with OutputBuffer(rt, mid) as buf:
         kernel.launch(
             rt.queue,
@@ -263,7 +267,7 @@ def gaussian_weights(sigma, truncate=4.0):
         return np.ones(1), 0
     radius = int(truncate * sigma + 0.5)
     if 2 * radius + 1 > _MAX_TAPS:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"sigma * truncate = {sigma * truncate!r} gives {2 * radius + 1} taps; at most "
             f"{_MAX_TAPS} are supported"
         )
@@ -285,6 +289,7 @@ def _gaussian_taps(sigmas, truncate):
     return tuple(_taps(*gaussian_weights(s, truncate)) for s in sigmas)
 
 
+@opencl_operation("gaussian")
 def gaussian(
     image, sigma, *, mode="reflect", truncate=4.0, cval=0.0, shape=None, region=None, ctx=None
 ):
@@ -355,6 +360,7 @@ def _size(name, value):
     return check_int(name, value, low=1, high=_MAX_TAPS)
 
 
+@opencl_operation("box")
 def box(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=None):
     """Box (moving average) filter, as ``scipy.ndimage.uniform_filter``.
 
@@ -417,6 +423,7 @@ def _centre(src, mode, cval):
     return centre
 
 
+@opencl_operation("sharpen")
 def sharpen(
     image,
     sigma,
@@ -507,7 +514,7 @@ def _run_tile_kernel(
     hy, hx = halo
     pitch = -(-(tw + hx) // tiles.width) * tiles.width
     th = tiles.tile_rows
-    out = aligned_empty((planes, rows, cols), work)
+    out = new_output(rt, "filter output", (planes, rows, cols), work)
     with OutputBuffer(rt, out) as buf:
         _kernels(rt, file, work)[name].launch(
             rt.queue,
@@ -548,6 +555,7 @@ def _edges(
     return _finish(out, src, "float")
 
 
+@opencl_operation("sobel")
 def sobel(image, *, axis=None, mode="reflect", cval=0.0, shape=None, region=None, ctx=None):
     """Sobel derivative along an axis, or the gradient magnitude, scaled as scipy.
 
@@ -591,10 +599,11 @@ def sobel(image, *, axis=None, mode="reflect", cval=0.0, shape=None, region=None
     elif isinstance(axis, (int, np.integer)) and not isinstance(axis, bool) and -2 <= axis <= 1:
         op = _SOBEL0 if axis % 2 == 0 else _SOBEL1
     else:
-        raise ValueError(f"axis must be None, 0, 1, -1 or -2, got {axis!r}")
+        raise InvalidArgumentError(f"axis must be None, 0, 1, -1 or -2, got {axis!r}")
     return _edges(image, op, mode, cval, shape, region, ctx)
 
 
+@opencl_operation("laplacian")
 def laplacian(image, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=None):
     """The 5-point Laplacian ``d2/dy2 + d2/dx2``, as ``scipy.ndimage.laplace``.
 
@@ -638,6 +647,7 @@ def _median_size(name, value):
     return check_int(name, value, low=1, high=_MEDIAN_MAX)
 
 
+@opencl_operation("median")
 def median(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=None):
     """Median filter over a small window, as ``scipy.ndimage.median_filter``.
 

@@ -25,10 +25,12 @@ from dataclasses import dataclass
 import numpy as np
 import pyopencl as cl
 
-from .._runtime.buffers import OutputBuffer, aligned_empty, copied_buffer, host_buffer
+from .._runtime.buffers import OutputBuffer, copied_buffer, host_buffer, new_output
 from .._runtime.context import Runtime, on_clear_caches, runtime
 from .._runtime.launch import Kernel
+from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_int, check_real, check_shape
+from ..errors import ArgumentTypeError, InvalidArgumentError
 from .arrays import MAX_SIDE, check_array, planes_of, to_layout, work_dtype
 from .border import Border, border_index, border_mode
 
@@ -156,7 +158,7 @@ def _resize_planes(
     rt: Runtime, planes: np.ndarray, out_shape: tuple[int, int], ty: _Table, tx: _Table, cval: float
 ) -> np.ndarray:
     """Run the kernel the two axis tables call for; return the output planes."""
-    out = aligned_empty((planes.shape[0], *out_shape), planes.dtype)
+    out = new_output(rt, "resized image", (planes.shape[0], *out_shape), planes.dtype)
     with OutputBuffer(rt, out) as buf:
         _enqueue_resize(
             rt,
@@ -258,6 +260,7 @@ def _device_level(in_shape):
 # ---- public functions --------------------------------------------------------------------------
 
 
+@opencl_operation("resize_bilinear")
 def resize_bilinear(image, shape, *, antialias=True, mode="nearest", cval=0.0, ctx=None):
     """Resize with half-pixel centres: bilinear, area-averaged where it shrinks.
 
@@ -319,7 +322,7 @@ def resize_bilinear(image, shape, *, antialias=True, mode="nearest", cval=0.0, c
     image = check_array(image)
     out_rows, out_cols = check_shape("shape", shape, max_side=MAX_SIDE)
     if not isinstance(antialias, bool):
-        raise TypeError(f"antialias must be True or False, got {antialias!r}")
+        raise ArgumentTypeError(f"antialias must be True or False, got {antialias!r}")
     mode = border_mode(mode)
     cval = check_real("cval", cval)
     rt = runtime(ctx)
@@ -332,6 +335,7 @@ def resize_bilinear(image, shape, *, antialias=True, mode="nearest", cval=0.0, c
     return to_layout(out, image.shape[2] if image.ndim == 3 else None, image.dtype)
 
 
+@opencl_operation("mipmaps")
 def mipmaps(image, *, levels=None, mode="wrap", ctx=None):
     """The mip chain ``[image, half, quarter, ..., 1x1]`` by exact area averages.
 
@@ -414,7 +418,7 @@ def mipmaps(image, *, levels=None, mode="wrap", ctx=None):
     with contextlib.ExitStack() as stack:
         in_buf = host_buffer(rt.context, planes)
         while k < len(shapes) and _device_level(shapes[k - 1]):
-            out = aligned_empty((planes.shape[0], *shapes[k]), work)
+            out = new_output(rt, "mipmap level", (planes.shape[0], *shapes[k]), work)
             buf = stack.enter_context(OutputBuffer(rt, out))
             _enqueue_resize(
                 rt,
@@ -448,6 +452,7 @@ def mipmaps(image, *, levels=None, mode="wrap", ctx=None):
     return chain
 
 
+@opencl_operation("sample_bilinear")
 def sample_bilinear(image, u, v, *, mode="wrap", cval=0.0, ctx=None):
     """Bilinear lookup at texture coordinates, by the lecture notes' formula (docs/lectures.md).
 
@@ -502,14 +507,14 @@ def sample_bilinear(image, u, v, *, mode="wrap", cval=0.0, ctx=None):
     shape = us.shape
     n = us.size
     if n >= 2**31:
-        raise ValueError(f"u, v: at most {2**31 - 1} points per call, got {n}")
+        raise InvalidArgumentError(f"u, v: at most {2**31 - 1} points per call, got {n}")
     rt = runtime(ctx)
     facts = rt.facts
     coord = np.float64 if facts.fp64 else np.float32
     rows, cols = image.shape[:2]
     channels = image.shape[2] if image.ndim == 3 else 1
     img = np.ascontiguousarray(image, dtype=np.float32)
-    out = aligned_empty((max(n, 1), channels), np.float32)
+    out = new_output(rt, "sampled values", (max(n, 1), channels), np.float32)
     kernel = _kernels(rt, "resample/bilinear.cl", double=False)["sample_points"]
     with OutputBuffer(rt, out) as buf:
         kernel.launch(
@@ -536,11 +541,13 @@ def _bounds(name, value):
     try:
         values = tuple(value)
     except TypeError:
-        raise TypeError(
+        raise ArgumentTypeError(
             f"{name} must be a tuple (r_min, s_min, r_max, s_max), got {value!r}"
         ) from None
     if len(values) != 4:
-        raise TypeError(f"{name} must be a tuple (r_min, s_min, r_max, s_max), got {value!r}")
+        raise ArgumentTypeError(
+            f"{name} must be a tuple (r_min, s_min, r_max, s_max), got {value!r}"
+        )
     r0, s0, r1, s1 = (check_real(f"{name}[{i}]", v) for i, v in enumerate(values))
     return r0, s0, r1, s1
 
@@ -584,11 +591,13 @@ def planar_uv(points, bounds, *, uv=(0.0, 0.0, 1.0, 1.0)):
     """
     pts = np.asarray(points, dtype=np.float64)
     if pts.ndim < 1 or pts.shape[-1] != 2:
-        raise ValueError(f"points must have shape (..., 2) of (r, s), got {pts.shape}")
+        raise InvalidArgumentError(f"points must have shape (..., 2) of (r, s), got {pts.shape}")
     r0, s0, r1, s1 = _bounds("bounds", bounds)
     u0, v0, u1, v1 = _bounds("uv", uv)
     if r1 == r0 or s1 == s0:
-        raise ValueError(f"bounds must have r_max != r_min and s_max != s_min, got {bounds!r}")
+        raise InvalidArgumentError(
+            f"bounds must have r_max != r_min and s_max != s_min, got {bounds!r}"
+        )
     r, s = pts[..., 0], pts[..., 1]
     u = u0 + (r - r0) / (r1 - r0) * (u1 - u0)
     v = v0 + (s - s0) / (s1 - s0) * (v1 - v0)

@@ -18,6 +18,7 @@ import numpy as np
 
 from .._runtime.context import Runtime
 from .._runtime.validate import check_shape
+from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.field import Field
 from ..graph.grid import check_region
 from .arrays import MAX_SIDE, check_array, planes_of, work_dtype
@@ -67,10 +68,10 @@ def source_of(
     """
     if isinstance(image, Field):
         if shape is None:
-            raise TypeError(f"shape=(rows, cols) is required when {name} is a Field")
+            raise ArgumentTypeError(f"shape=(rows, cols) is required when {name} is a Field")
         return _field_source(rt, image, shape, region, taps, mode, cval)
     if shape is not None or region is not None:
-        raise TypeError(f"shape= and region= apply only when {name} is a Field")
+        raise ArgumentTypeError(f"shape= and region= apply only when {name} is a Field")
     image = check_array(image, name)
     planes = planes_of(image, work_dtype(rt, image.dtype))
     channels = image.shape[2] if image.ndim == 3 else None
@@ -94,7 +95,7 @@ def whole_grid(lo: float, hi: float, n: int, axis: str) -> tuple[int, int]:
         or abs(count - whole) > 1e-9 * max(count, 1.0)
         or abs(lo * whole - g0) > 1e-6
     ):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"region: along {axis} the pixel pitch {(hi - lo) / n!r} must divide the unit "
             f"square (1/pitch an integer up to 2^24) and the region must start on that grid, "
             f"so that the filtered image is defined; got {n} pixels over [{lo!r}, {hi!r})"

@@ -12,6 +12,7 @@ from .._runtime.context import Runtime
 from .._runtime.device import DeviceFacts
 from .._runtime.launch import Kernel
 from .._runtime.validate import check_real
+from ..errors import ArgumentTypeError, InvalidArgumentError
 
 __all__ = [
     "Contours",
@@ -54,9 +55,9 @@ def as_real_array(name, value):
     try:
         arr = np.asarray(value)
     except (ValueError, TypeError):
-        raise TypeError(f"{name} must be an array of real numbers, got {value!r}") from None
+        raise ArgumentTypeError(f"{name} must be an array of real numbers, got {value!r}") from None
     if arr.dtype == object or arr.dtype.kind not in "biuf":
-        raise TypeError(f"{name} must hold real numbers, got dtype {arr.dtype}")
+        raise ArgumentTypeError(f"{name} must hold real numbers, got dtype {arr.dtype}")
     return arr.astype(np.float64)
 
 
@@ -78,29 +79,31 @@ class Contours:
 
 def _check_contour(name, arr):
     if arr.ndim != 2 or arr.shape[1] != 2:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{name} must be an (N, 2) array of (x, y) vertices, got shape {arr.shape}"
         )
     if arr.shape[0] < 3:
-        raise ValueError(f"{name} must have at least 3 vertices, got {arr.shape[0]}")
+        raise InvalidArgumentError(f"{name} must have at least 3 vertices, got {arr.shape[0]}")
     if not np.isfinite(arr).all():
-        raise ValueError(f"{name} must hold finite vertices (no NaN or inf)")
+        raise InvalidArgumentError(f"{name} must hold finite vertices (no NaN or inf)")
     return arr
 
 
 def _stacked(name, arr):
     """Contours from a (K, N, 2) array, checked at once."""
     if arr.shape[0] == 0:
-        raise ValueError(f"{name} must hold at least one contour, got shape {arr.shape}")
+        raise InvalidArgumentError(f"{name} must hold at least one contour, got shape {arr.shape}")
     if arr.shape[2] != 2:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{name}[0] must be an (N, 2) array of (x, y) vertices, got shape {arr.shape[1:]}"
         )
     if arr.shape[1] < 3:
-        raise ValueError(f"{name}[0] must have at least 3 vertices, got {arr.shape[1]}")
+        raise InvalidArgumentError(f"{name}[0] must have at least 3 vertices, got {arr.shape[1]}")
     bad = ~np.isfinite(arr).all(axis=(1, 2))
     if bad.any():
-        raise ValueError(f"{name}[{int(np.argmax(bad))}] must hold finite vertices (no NaN or inf)")
+        raise InvalidArgumentError(
+            f"{name}[{int(np.argmax(bad))}] must hold finite vertices (no NaN or inf)"
+        )
     k, n = arr.shape[:2]
     return Contours(arr.reshape(-1, 2), np.arange(k) * n, np.full(k, n))
 
@@ -109,7 +112,9 @@ def as_contours(polygons, name="polygons"):
     """``polygons`` as :class:`Contours`, or an error naming it."""
     if isinstance(polygons, (list, tuple)):
         if len(polygons) == 0:
-            raise ValueError(f"{name} must hold at least one contour, got an empty sequence")
+            raise InvalidArgumentError(
+                f"{name} must hold at least one contour, got an empty sequence"
+            )
         try:
             arr = np.asarray(polygons, dtype=np.float64)
         except (ValueError, TypeError):
@@ -141,11 +146,11 @@ def check_value(name, value):
     if arr.ndim == 0:
         return np.array([check_real(name, float(arr))]), None
     if arr.ndim != 1 or arr.size == 0:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"{name} must be a number or a 1-D sequence of channel values, got {value!r}"
         )
     if not np.isfinite(arr).all():
-        raise ValueError(f"{name} must be finite, got {value!r}")
+        raise InvalidArgumentError(f"{name} must be finite, got {value!r}")
     return arr, arr.size
 
 
@@ -153,13 +158,13 @@ def check_out(out, shape):
     if out is None:
         return None
     if not isinstance(out, np.ndarray):
-        raise TypeError(f"out must be a numpy.ndarray or None, got {type(out).__name__}")
+        raise ArgumentTypeError(f"out must be a numpy.ndarray or None, got {type(out).__name__}")
     if out.dtype != np.float32:
-        raise TypeError(f"out must have dtype float32, got {out.dtype}")
+        raise ArgumentTypeError(f"out must have dtype float32, got {out.dtype}")
     if out.shape != tuple(shape):
-        raise ValueError(f"out must have shape {tuple(shape)}, got {out.shape}")
+        raise InvalidArgumentError(f"out must have shape {tuple(shape)}, got {out.shape}")
     if not out.flags.writeable:
-        raise ValueError("out must be writeable")
+        raise InvalidArgumentError("out must be writeable")
     return out
 
 
@@ -196,7 +201,9 @@ class Plan:
         act_off = np.cumsum(cap) - cap
         slots = int(cap.sum())
         if slots >= 2**31 or len(r0) >= 2**31:
-            raise ValueError(f"too many edges for one fill ({len(r0)} edges, {slots} slots)")
+            raise InvalidArgumentError(
+                f"too many edges for one fill ({len(r0)} edges, {slots} slots)"
+            )
         busy = np.flatnonzero(cap)
         self.order = order
         self.band_rows = band_rows

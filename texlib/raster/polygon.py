@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._runtime.buffers import OutputBuffer, aligned_empty, copied_buffer
+from .._runtime.buffers import OutputBuffer, copied_buffer, new_output
 from .._runtime.context import Runtime, runtime
+from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_choice, check_shape
+from ..errors import ArgumentTypeError
 from ._shared import (
     Contours,
     Plan,
@@ -165,7 +167,7 @@ def _cover(
     """A new float32 (rows, cols) canvas: value times the exact coverage of each pixel."""
     facts = rt.facts
     rdt = real_dtype(facts)
-    canvas = aligned_empty((rows, cols), np.float32, zeroed=True)
+    canvas = new_output(rt, "polygon coverage", (rows, cols), np.float32, zeroed=True)
     pieces, dirs, r0, r1 = _cover_table(contours, rows, cols)
     if len(pieces) == 0:
         return canvas
@@ -196,6 +198,7 @@ def _cover(
 # ---- public API ------------------------------------------------------------------------------
 
 
+@opencl_operation("fill_polygon")
 def fill_polygon(
     shape, polygons, *, rule="nonzero", value=1.0, antialias=False, out=None, ctx=None
 ):
@@ -279,7 +282,7 @@ def fill_polygon(
     contours = as_contours(polygons)
     check_choice("rule", rule, _RULES)
     if not isinstance(antialias, bool):
-        raise TypeError(f"antialias must be True or False, got {antialias!r}")
+        raise ArgumentTypeError(f"antialias must be True or False, got {antialias!r}")
     values, channels = check_value("value", value)
     result_shape = (rows, cols) if channels is None else (rows, cols, channels)
     out = check_out(out, result_shape)
@@ -287,7 +290,7 @@ def fill_polygon(
     evenodd = rule == "evenodd"
     if not antialias:
         if out is None:
-            canvas = aligned_empty(result_shape, np.float32, zeroed=True)
+            canvas = new_output(rt, "polygon canvas", result_shape, np.float32, zeroed=True)
         else:
             canvas = out if out.flags.c_contiguous else np.ascontiguousarray(out)
         _paint_binary(rt, canvas, contours, rows, cols, evenodd, values)

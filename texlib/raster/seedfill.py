@@ -7,9 +7,11 @@ import numbers
 import numpy as np
 import pyopencl as cl
 
-from .._runtime.buffers import OutputBuffer, aligned_empty, copied_buffer
+from .._runtime.buffers import OutputBuffer, copied_buffer, new_output
 from .._runtime.context import runtime
+from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_choice, check_real
+from ..errors import ArgumentTypeError, InvalidArgumentError
 from ._shared import as_real_array, band_local, fp64, kernel, real_dtype
 
 __all__ = ["seed_fill"]
@@ -39,19 +41,22 @@ def _channel_values(name, value, channels, dtype, *, representable):
         if arr.ndim == 0:
             arr = np.full(channels, check_real(name, float(arr)))
         elif arr.shape != (channels,):
-            raise ValueError(f"{name} must be a number or {channels} channel values, got {value!r}")
+            raise InvalidArgumentError(
+                f"{name} must be a number or {channels} channel values, got {value!r}"
+            )
         elif not np.isfinite(arr).all():
-            raise ValueError(f"{name} must be finite, got {value!r}")
+            raise InvalidArgumentError(f"{name} must be finite, got {value!r}")
     if representable and dtype.kind in "iub":
         info = np.iinfo(np.uint8 if dtype.kind == "b" else dtype)
         low, high = (0, 1) if dtype.kind == "b" else (info.min, info.max)
         if (arr != np.round(arr)).any() or (arr < low).any() or (arr > high).any():
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"{name} must be integers in [{low}, {high}] for a {dtype} image, got {value!r}"
             )
     return arr
 
 
+@opencl_operation("seed_fill")
 def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.0, ctx=None):
     """Fill the region connected to a seed pixel (the lecture notes' "fill from a starting point").
 
@@ -126,26 +131,26 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
     if not isinstance(image, np.ndarray):
         image = np.asarray(image)
     if image.dtype == object or image.dtype.kind not in "biuf":
-        raise TypeError(f"image must hold real numbers, got dtype {image.dtype}")
+        raise ArgumentTypeError(f"image must hold real numbers, got dtype {image.dtype}")
     if image.ndim not in (2, 3):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"image must be (rows, cols) or (rows, cols, channels), got shape {image.shape}"
         )
     if image.size == 0:
-        raise ValueError(f"image must not be empty, got shape {image.shape}")
+        raise InvalidArgumentError(f"image must not be empty, got shape {image.shape}")
     rows, cols = image.shape[:2]
     if rows * cols > _MAX_PIXELS:
-        raise ValueError(f"image must have fewer than 2^31 pixels, got {rows} x {cols}")
+        raise InvalidArgumentError(f"image must have fewer than 2^31 pixels, got {rows} x {cols}")
     channels = 1 if image.ndim == 2 else image.shape[2]
     try:
         r, c = seed
     except (TypeError, ValueError):
-        raise TypeError(f"seed must be a pair (row, col), got {seed!r}") from None
+        raise ArgumentTypeError(f"seed must be a pair (row, col), got {seed!r}") from None
     for label, v, n in (("seed[0] (row)", r, rows), ("seed[1] (col)", c, cols)):
         if isinstance(v, bool) or not isinstance(v, numbers.Integral):
-            raise TypeError(f"{label} must be an integer, got {type(v).__name__} {v!r}")
+            raise ArgumentTypeError(f"{label} must be an integer, got {type(v).__name__} {v!r}")
         if not 0 <= v < n:
-            raise ValueError(
+            raise InvalidArgumentError(
                 f"{label} must be in [0, {n - 1}] (the seed must be inside the image), got {v!r}"
             )
     r, c = int(r), int(c)
@@ -172,7 +177,9 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
     rt = runtime(ctx)
     facts = rt.facts
     if dtype == np.float64 and not fp64(facts):
-        raise ValueError(f"float64 images need a device with fp64; {facts.name!r} has none")
+        raise InvalidArgumentError(
+            f"float64 images need a device with fp64; {facts.name!r} has none"
+        )
     defines = {
         "TL_PIX": _PIXEL_TYPES[dtype],
         "TL_CH": channels,
@@ -185,7 +192,7 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
     )
     rdt = real_dtype(facts)
     work = np.ascontiguousarray(work)
-    out = aligned_empty(work.shape, dtype)
+    out = new_output(rt, "seed fill output", work.shape, dtype)
     mf = cl.mem_flags
     flags = mf.READ_ONLY | (mf.USE_HOST_PTR if facts.host_unified_memory else mf.COPY_HOST_PTR)
     local = band_local(facts)

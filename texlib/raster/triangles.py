@@ -4,9 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._runtime.buffers import OutputBuffer, aligned_empty, copied_buffer
+from .._runtime.buffers import OutputBuffer, copied_buffer, new_output
 from .._runtime.context import Runtime, runtime
+from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_shape
+from ..errors import ArgumentTypeError, InvalidArgumentError
 from ._shared import (
     Plan,
     as_real_array,
@@ -20,6 +22,7 @@ from ._shared import (
 __all__ = ["fill_triangles"]
 
 
+@opencl_operation("fill_triangles")
 def fill_triangles(shape, vertices, triangles, values, *, out=None, ctx=None):
     """Fill triangles with per-vertex values, interpolated by Gouraud's scheme.
 
@@ -79,36 +82,42 @@ def fill_triangles(shape, vertices, triangles, values, *, out=None, ctx=None):
     rows, cols = check_shape("shape", shape)
     xy = as_real_array("vertices", vertices)
     if xy.ndim != 2 or xy.shape[1] != 2:
-        raise ValueError(f"vertices must be a (V, 2) array of (x, y), got shape {xy.shape}")
+        raise InvalidArgumentError(
+            f"vertices must be a (V, 2) array of (x, y), got shape {xy.shape}"
+        )
     if not np.isfinite(xy).all():
-        raise ValueError("vertices must be finite (no NaN or inf)")
+        raise InvalidArgumentError("vertices must be finite (no NaN or inf)")
     tri = np.asarray(triangles)
     if tri.size == 0:
         tri = tri.reshape(0, 3)
     if tri.dtype == object or tri.dtype.kind not in "iu":
-        raise TypeError(f"triangles must hold integer vertex indices, got dtype {tri.dtype}")
+        raise ArgumentTypeError(
+            f"triangles must hold integer vertex indices, got dtype {tri.dtype}"
+        )
     if tri.ndim != 2 or tri.shape[1] != 3:
-        raise ValueError(
+        raise InvalidArgumentError(
             f"triangles must be a (T, 3) array of vertex indices, got shape {tri.shape}"
         )
     if tri.size and (tri.min() < 0 or tri.max() >= len(xy)):
-        raise ValueError(
+        raise InvalidArgumentError(
             f"triangles must hold vertex indices in [0, {len(xy) - 1}], got "
             f"[{tri.min()}, {tri.max()}]"
         )
     vals = as_real_array("values", values)
     if vals.ndim not in (1, 2) or vals.shape[0] != len(xy):
-        raise ValueError(f"values must have shape ({len(xy)},) or ({len(xy)}, C), got {vals.shape}")
+        raise InvalidArgumentError(
+            f"values must have shape ({len(xy)},) or ({len(xy)}, C), got {vals.shape}"
+        )
     channels = 1 if vals.ndim == 1 else vals.shape[1]
     if not 1 <= channels <= 4:
-        raise ValueError(f"values must have 1 to 4 channels, got {channels}")
+        raise InvalidArgumentError(f"values must have 1 to 4 channels, got {channels}")
     if not np.isfinite(vals).all():
-        raise ValueError("values must be finite (no NaN or inf)")
+        raise InvalidArgumentError("values must be finite (no NaN or inf)")
     result_shape = (rows, cols) if vals.ndim == 1 else (rows, cols, channels)
     out = check_out(out, result_shape)
     rt = runtime(ctx)
     if out is None:
-        canvas = aligned_empty(result_shape, np.float32, zeroed=True)
+        canvas = new_output(rt, "triangle canvas", result_shape, np.float32, zeroed=True)
     else:
         canvas = out if out.flags.c_contiguous else np.ascontiguousarray(out)
     tri = tri.astype(np.int64)
