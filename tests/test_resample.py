@@ -289,6 +289,50 @@ def test_sample_bilinear_channels_broadcasting_huge_and_nan():
     assert resample.sample_bilinear(img, [], []).shape == (0, 3)
 
 
+def _weight_matrix(n, m):
+    """The (m, n) reference weights of one axis resized from n to m samples."""
+    return ref.area_matrix(n, m) if m < n else ref.linear_resize(np.eye(n), (m, n))
+
+
+NAN_RESIZES = [(64, 64, 32, 32), (64, 64, 48, 48), (64, 64, 21, 37), (64, 64, 128, 128)]
+NAN_RESIZES += [(64, 64, 100, 90), (30, 20, 7, 50), (9, 12, 27, 4), (64, 64, 64, 64)]
+NAN_RESIZES += [(7, 9, 5, 5), (8, 9, 3, 5), (39, 37, 11, 13)]
+
+
+@pytest.mark.parametrize(("rows", "cols", "out_rows", "out_cols"), NAN_RESIZES)
+@pytest.mark.parametrize("where", [(10, 20), (0, 0), (-1, -1), (31, 5)])
+def test_a_nan_pixel_reaches_only_the_outputs_that_weigh_it(rows, cols, out_rows, out_cols, where):
+    img = _img((rows, cols), seed=20)
+    where = (where[0] % rows, where[1] % cols)
+    img[where] = np.nan
+    got = resample.resize_bilinear(img, (out_rows, out_cols))
+    one_hot = np.zeros((rows, cols))
+    one_hot[where] = 1.0
+    weighs = _weight_matrix(rows, out_rows) @ one_hot @ _weight_matrix(cols, out_cols).T != 0
+    assert_array_equal(np.isnan(got), weighs)
+    finite = ~weighs
+    want = (
+        _weight_matrix(rows, out_rows)
+        @ np.nan_to_num(img.astype(np.float64))
+        @ (_weight_matrix(cols, out_cols).T)
+    )
+    assert_allclose(got[finite], want[finite], rtol=0, atol=ATOL)
+
+
+@pytest.mark.parametrize("mode", ["wrap", "reflect", "nearest", "constant"])
+def test_a_nan_texel_stays_in_its_pixel_at_pixel_centres(mode):
+    img = _img((16, 12), seed=21)
+    img[5, 7] = np.nan
+    r, c = np.mgrid[0:16, 0:12]
+    got = resample.sample_bilinear(img, (c + 0.5) / 12, (r + 0.5) / 16, mode=mode)
+    assert_array_equal(np.isnan(got), np.isnan(img))
+    rendered = tl.texture(img, mode=mode).render(img.shape)
+    assert_array_equal(np.isnan(rendered), np.isnan(img))
+    # halfway between texels both neighbours weigh 1/2 and the NaN spreads to them
+    half = resample.sample_bilinear(img, (c + 1.0) / 12, (r + 0.5) / 16, mode=mode)
+    assert np.isnan(half[5, 6]) and np.isnan(half[5, 7]) and np.isnan(half).sum() == 2
+
+
 def test_bilinear_device_function_is_reusable_from_a_vector_program():
     """tl_bilinear_v from another program (as the texture field node will call it)."""
     queue = runtime().queue

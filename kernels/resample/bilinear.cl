@@ -74,7 +74,11 @@ static inline float tl_bilinear_tap(__global const float *img, const int rows, c
     const coord_t t01 = TL_TEXEL(i0, j1), t11 = TL_TEXEL(i1, j1);
 #undef TL_TEXEL
     const coord_t ex = (coord_t)1 - dx, ey = (coord_t)1 - dy;
-    return (float)(ex * ey * t00 + dx * ey * t10 + ex * dy * t01 + dx * dy * t11);
+    // A tap of weight 0 contributes nothing, not 0 * NaN: a NaN texel stays in its own pixel.
+#define TL_TERM(w, t) ((w) == (coord_t)0 ? (coord_t)0 : (w) * (t))
+    return (float)(TL_TERM(ex * ey, t00) + TL_TERM(dx * ey, t10) + TL_TERM(ex * dy, t01) +
+                   TL_TERM(dx * dy, t11));
+#undef TL_TERM
 }
 
 // tl_bilinear_tap for the TL_W lanes of (u, v) (the field codegen's coordv); returns realv.
@@ -200,7 +204,8 @@ TL_INLINE realv _tl_lerp_row(__global const real_t *row, const _tl_taps t, const
         a = TL_SELECT(a, (realv)cval, TL_RMASK(cx0 < 0));
         b = TL_SELECT(b, (realv)cval, TL_RMASK(cx1 < 0));
     }
-    return a + (b - a) * fx;
+    // fx == 0 gives a itself, so a NaN in b (weight 0) does not leak into this pixel
+    return TL_SELECT(a + (b - a) * fx, a, TL_RMASK(fx == (realv)0));
 }
 
 #pragma OPENCL FP_CONTRACT ON
@@ -253,7 +258,8 @@ __kernel void resize_linear_grid(__global real_t *out, const int out_rows, const
             py0 = y0;
             py1 = y1;
         }
-        const realv v = h0 + (h1 - h0) * fys[r];
+        const real_t fy = fys[r];
+        const realv v = fy == (real_t)0 ? h0 : h0 + (h1 - h0) * fy; // no 0 * NaN, as above
         __global real_t *o = out + (long)r * out_cols + c0;
 #if TL_W == 1
         *o = v;
@@ -272,7 +278,8 @@ __kernel void resize_linear_grid(__global real_t *out, const int out_rows, const
 
 // General separable resampling by tables: output (r, c) of plane get_global_id(2) is
 //     sum_a wy[r ky + a] * (sum_b wx[c kx + b] * in(iy[r ky + a], ix[c kx + b]))
-// with in(-1, .) = in(., -1) = cval: exact area averages (cv2.INTER_AREA; texlib/resample.py
+// with in(-1, .) = in(., -1) = cval, terms of weight 0 left out (a NaN pixel spreads only to
+// the outputs that weigh it): exact area averages (cv2.INTER_AREA; texlib/resample.py
 // area_weights) on an axis that shrinks, 2-tap bilinear weights on one that does not. One
 // work-item per TL_W adjacent outputs of a row.
 #pragma OPENCL FP_CONTRACT OFF
@@ -296,13 +303,17 @@ __kernel void resize_grid(__global real_t *out, const int out_rows, const int ou
     for (int a = 0; a < ky; ++a) {
         const int y = iy[r * ky + a];
         const real_t w = wy[r * ky + a];
+        if (w == (real_t)0) // padding or an empty overlap: no 0 * NaN (nor wasted work)
+            continue;
         __global const real_t *row = src + (long)(y < 0 ? 0 : y) * cols;
         for (int l = 0; l < valid; ++l) {
             const int c = c0 + l;
             real_t h = (real_t)0;
             for (int b = 0; b < kx; ++b) {
                 const int x = ix[c * kx + b];
-                h += wx[c * kx + b] * (x < 0 || y < 0 ? cval : row[x]);
+                const real_t wb = wx[c * kx + b];
+                if (wb != (real_t)0)
+                    h += wb * (x < 0 || y < 0 ? cval : row[x]);
             }
             acc[l] += w * h;
         }
