@@ -112,7 +112,9 @@ def test_3d_generators_match_reference(seed):
 @pytest.mark.parametrize("kind", ["fbm", "turbulence", "ridged"])
 @pytest.mark.parametrize("base", ["perlin", "value"])
 @pytest.mark.parametrize(
-    ("octaves", "lacunarity", "gain"), [(1, 2.0, 0.5), (8, 2.0, 0.5), (5, 2.7, 0.61)]
+    ("octaves", "lacunarity", "gain"),
+    # gain > 1: 20**31 overflows float32 unless the amplitudes are scaled (first_amplitude)
+    [(1, 2.0, 0.5), (8, 2.0, 0.5), (5, 2.7, 0.61), (32, 1.3, 20.0), (24, 1.4, 3.0)],
 )
 def test_fractals_match_reference(kind, base, octaves, lacunarity, gain):
     shape, scale, seed = (45, 38), 3.0, 2376609660
@@ -134,6 +136,24 @@ def test_fractals_match_reference(kind, base, octaves, lacunarity, gain):
         interp="bicubic",
     )
     assert_allclose(got.render(shape), want, rtol=0, atol=ATOL["fractal"])
+
+
+@pytest.mark.parametrize("precision", ["float32", "fast", "float64"])
+def test_fractals_with_huge_gains_stay_finite(precision):
+    f = tl.fbm(tl.perlin(scale=4, seed=1), octaves=32, gain=200.0, lacunarity=1.2)
+    got = f.render((24, 24), precision=precision)
+    assert np.isfinite(got).all()
+    want = ref.render_fractal(
+        "fbm", "perlin", (24, 24), scale=4.0, seed=1, octaves=32, lacunarity=1.2, gain=200.0
+    )
+    assert_allclose(got, want, rtol=0, atol=1e-5 if precision == "fast" else ATOL["fractal"])
+
+
+def test_fractal_gains_whose_weights_overflow_are_refused():
+    with pytest.raises(ValueError, match=r"gain\*\*\(octaves - 1\)"):
+        tl.fbm(tl.perlin(), octaves=32, gain=1e3)
+    tl.fbm(tl.perlin(), octaves=8, gain=1e3)  # 1e21: fine
+    tl.ridged(tl.perlin(), octaves=32, gain=250.0)
 
 
 def test_fractal_of_3d_noise_matches_reference():

@@ -50,11 +50,14 @@ typedef struct {
     coord_t freq;         // lacunarity^k
     coord_t period;       // the tile period at this octave (0: untiled)
     coord_t ox, oy, oz;   // its lattice offset
-    real_t amp;           // gain^k
+    real_t amp;           // amp0 gain^k
     real_t norm;          // sum of the amplitudes of the octaves before k
 } tl_octave_t;
 
-TL_INLINE tl_octave_t tl_octave_first(uint seed, coord_t period)
+// amp0 is the first octave's amplitude: 1, or for gain > 1 the host's gain^-(octaves-1)
+// (at least the smallest normal float), so the largest amplitude stays near 1 and no sum
+// overflows; the sums are ratios, the same for any common scale of the amplitudes.
+TL_INLINE tl_octave_t tl_octave_first(uint seed, coord_t period, real_t amp0)
 {
     tl_octave_t o;
     o.k = 0;
@@ -62,7 +65,7 @@ TL_INLINE tl_octave_t tl_octave_first(uint seed, coord_t period)
     o.freq = (coord_t)1;
     o.period = period;
     o.ox = o.oy = o.oz = (coord_t)0;
-    o.amp = (real_t)1;
+    o.amp = amp0;
     o.norm = (real_t)0;
     return o;
 }

@@ -7,6 +7,7 @@ count, lacunarity and gain are kernel arguments and never rebuild.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 from .._runtime.validate import check_int, check_real
@@ -46,10 +47,12 @@ class Fractal(Field):
         return ("fractal", self.kind, self.base.key())
 
     def arity(self) -> Arity:
-        return Arity(reals=3 + len(self.base.extra), uints=2)  # scale, lacunarity, gain, ...
+        # scale, lacunarity, gain, the first octave's amplitude, the base's own
+        return Arity(reals=4 + len(self.base.extra), uints=2)
 
     def pack(self) -> Packed:
-        reals = (self.base.scale, self.lacunarity, self.gain, *self.base.extra)
+        amp0 = first_amplitude(self.gain, self.octaves)
+        reals = (self.base.scale, self.lacunarity, self.gain, amp0, *self.base.extra)
         return Packed(reals=reals, uints=(self.base.seed, self.octaves))
 
     def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
@@ -60,7 +63,7 @@ class Fractal(Field):
         inputs); each octave's seed and offset are shared, and each row's noise is added to
         its own sum in the same order as alone, so a row's value is the same bits either way.
         """
-        scale, lacunarity, gain = refs.reals[:3]
+        scale, lacunarity, gain, amp0 = refs.reals[:4]
         seed, octaves = refs.uints
         positions = []
         for r, inputs in enumerate(rows):
@@ -71,7 +74,7 @@ class Fractal(Field):
         em.line(f"realv {', '.join(outs)};")
         em.line("{")
         period = scale if self.base.tileable else "(coord_t)0"
-        em.line(f"    tl_octave_t o = tl_octave_first({seed}, {period});")
+        em.line(f"    tl_octave_t o = tl_octave_first({seed}, {period}, (real_t){amp0});")
         for r in range(len(rows)):
             em.line(f"    realv acc{r} = (realv)((real_t)0), prev{r} = (realv)((real_t)1);")
         em.line(
@@ -80,7 +83,7 @@ class Fractal(Field):
         )
         for r, pos in enumerate(positions):
             moved = [f"{p} * o.freq + o.{o}" for p, o in zip(pos, ("ox", "oy", "oz"), strict=False)]
-            call = self.base.call(moved, "o.seed", "o.period", refs.reals[3:])
+            call = self.base.call(moved, "o.seed", "o.period", refs.reals[4:])
             em.line(f"        const realv n{r} = {call};")
             step = _STEPS[self.kind].format(acc=f"acc{r}", prev=f"prev{r}", n=f"n{r}")
             em.line(f"        {step}")
@@ -97,6 +100,22 @@ class Fractal(Field):
         )
 
 
+# the smallest normal float32, and the largest gain**(octaves - 1) whose amplitudes, scaled
+# to start there, still sum (32 octaves) below float32's largest value
+_SMALLEST_NORMAL = 2.0**-126
+_LARGEST_SPAN_LOG2 = 249
+
+
+def first_amplitude(gain: float, octaves: int) -> float:
+    """The first octave's amplitude: 1, or for ``gain > 1`` ``gain**-(octaves - 1)`` (at
+    least the smallest normal float32), so the last octave weighs about 1 and no float32
+    sum overflows. The fractal sums divide by the sum of the amplitudes, so a common scale
+    changes nothing but the range of the numbers."""
+    if gain <= 1.0:
+        return 1.0
+    return max(2.0 ** (-(octaves - 1) * math.log2(gain)), _SMALLEST_NORMAL)
+
+
 def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain: object) -> Field:
     if not isinstance(noise, Generator) or noise.channels != 1:
         raise ArgumentTypeError(
@@ -106,6 +125,11 @@ def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain
     octaves = check_int("octaves", octaves, low=1, high=32)
     lacunarity = check_real("lacunarity", lacunarity, low=0, low_open=True)
     gain = check_real("gain", gain, low=0, low_open=True)
+    if (octaves - 1) * math.log2(gain) > _LARGEST_SPAN_LOG2:
+        raise InvalidArgumentError(
+            f"gain**(octaves - 1) must be at most 2**{_LARGEST_SPAN_LOG2} (about 1e75): the "
+            f"octave weights would overflow float32; got gain={gain!r}, octaves={octaves}"
+        )
     if noise.tileable and not lacunarity.is_integer():
         raise InvalidArgumentError(
             f"lacunarity must be an integer when the noise is tileable (each octave's period "
@@ -131,7 +155,8 @@ def fbm(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float 
         Frequency ratio between octaves (> 0; an integer when ``noise`` is tileable, which
         keeps the sum tileable).
     gain : float
-        Amplitude ratio between octaves (> 0).
+        Amplitude ratio between octaves (> 0, with ``gain**(octaves - 1)`` at most about
+        1e75 so the weights fit float32; gains above 1 weigh the fine octaves most).
 
     Returns
     -------
