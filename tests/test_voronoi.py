@@ -358,3 +358,19 @@ def test_bad_at_and_fractal_of_position():
         tl.voronoi(at=(x, y, 0.5))
     with pytest.raises(TypeError, match="1-channel"):
         tl.fbm(tl.voronoi(output="position"))
+
+
+@pytest.mark.parametrize("metric", ["euclidean", "manhattan", "chebyshev", "minkowski"])
+def test_nan_positions_give_nan_distances_and_cell_zero(metric):
+    # as Field.sample documents: values that depend on the position within the cell are NaN,
+    # cell hashes take the cell the lattice gives NaN (cell 0 on that axis)
+    xs = np.array([np.nan, 0.3, np.nan, 0.3])
+    ys = np.array([0.6, np.nan, np.nan, 0.6])
+    for output in ("f1", "f2", "f2-f1", "edge", "smooth_f1", "position"):
+        got = tl.voronoi(scale=4, seed=9, output=output, metric=metric).sample(xs, ys)
+        got = got.reshape(len(xs), -1)
+        assert np.isnan(got[:3]).all(), output
+        assert np.isfinite(got[3]).all(), output
+    for output in ("cell_value", "cell_id"):
+        got = tl.voronoi(scale=4, seed=9, output=output, metric=metric).sample(xs, ys)
+        assert np.isfinite(got).all(), output

@@ -424,13 +424,16 @@ static inline void _tl_vor_search(coordv px, coordv py, uint seed, coord_t perio
 // ---- public ---------------------------------------------------------------------------------
 
 // A scalar Voronoi output (everything but position) at lattice positions (px, py).
-TL_INLINE realv tl_voronoi2(coordv px, coordv py, uint seed, coord_t period, real_t jitter,
-                            real_t exponent, real_t smoothness, int metric, int output)
+// Distances (F1, F2, F2 - F1, edge, smooth F1) are NaN at a NaN position, like the noises'
+// values; the cell's hash and id take the cell the lattice gives a NaN (cell 0).
+#define _TL_VOR_LOST(q) ((q).fx != (q).fx || (q).fy != (q).fy)
+#define _TL_VOR_NAN_AT_NAN(q, v) TL_SELECT((v), (realv)((real_t)NAN), _TL_VOR_LOST(q))
+TL_INLINE realv _tl_voronoi2_value(const _tl_vor_point *qp, const _tl_vor_best *bp,
+                                   coord_t period, real_t exponent, real_t smoothness,
+                                   int metric, int output)
 {
-    _tl_vor_point q;
-    _tl_vor_best best;
-    int need_f2 = output == TL_VORONOI_F2 || output == TL_VORONOI_F2_MINUS_F1;
-    _tl_vor_search(px, py, seed, period, jitter, exponent, metric, need_f2, &q, &best);
+    const _tl_vor_point q = *qp;
+    const _tl_vor_best best = *bp;
     realv d1 = _tl_vor_dist_of(best.k1, metric);
     if (output == TL_VORONOI_F1)
         return d1;
@@ -474,6 +477,19 @@ TL_INLINE realv tl_voronoi2(coordv px, coordv py, uint seed, coord_t period, rea
     return d1 - smoothness * TL_LOG(sum);
 }
 
+TL_INLINE realv tl_voronoi2(coordv px, coordv py, uint seed, coord_t period, real_t jitter,
+                            real_t exponent, real_t smoothness, int metric, int output)
+{
+    _tl_vor_point q;
+    _tl_vor_best best;
+    int need_f2 = output == TL_VORONOI_F2 || output == TL_VORONOI_F2_MINUS_F1;
+    _tl_vor_search(px, py, seed, period, jitter, exponent, metric, need_f2, &q, &best);
+    const realv v = _tl_voronoi2_value(&q, &best, period, exponent, smoothness, metric, output);
+    if (output == TL_VORONOI_CELL_VALUE || output == TL_VORONOI_CELL_ID)
+        return v;
+    return _TL_VOR_NAN_AT_NAN(q, v);
+}
+
 // The nearest site's position in lattice units (coordinate precision): floor(p) + offset.
 TL_INLINE void tl_voronoi2_position(coordv px, coordv py, uint seed, coord_t period,
                                     real_t jitter, real_t exponent, int metric, coordv *sx,
@@ -482,6 +498,6 @@ TL_INLINE void tl_voronoi2_position(coordv px, coordv py, uint seed, coord_t per
     _tl_vor_point q;
     _tl_vor_best best;
     _tl_vor_search(px, py, seed, period, jitter, exponent, metric, 0, &q, &best);
-    *sx = tl_floor_coord(px) + TL_COORD(best.s1x);
-    *sy = tl_floor_coord(py) + TL_COORD(best.s1y);
+    *sx = tl_floor_coord(px) + TL_COORD(_TL_VOR_NAN_AT_NAN(q, best.s1x));
+    *sy = tl_floor_coord(py) + TL_COORD(_TL_VOR_NAN_AT_NAN(q, best.s1y));
 }
