@@ -600,9 +600,36 @@ def test_boundary_fill_matches_the_lecture_stack_algorithm(connectivity, channel
         if channels:
             img[..., 1] = (rng.uniform(0, 1, shape) < 0.9) * 2  # mostly boundary-like
         seed = (int(rng.integers(shape[0])), int(rng.integers(shape[1])))
+        if np.all(img[seed] == 2):  # on the boundary: inside no region, refused
+            with pytest.raises(ValueError, match="boundary pixel"):
+                seed_fill(img, seed, 5, connectivity=connectivity, boundary=2)
+            continue
         got = seed_fill(img, seed, 5, connectivity=connectivity, boundary=2)
         want = ref.seed_fill_stack(img, seed, 5, connectivity=connectivity, boundary=2)
         assert_array_equal(got, want)
+
+
+def test_boundary_fill_refuses_a_seed_on_the_boundary():
+    img = np.zeros((7, 7), np.float32)
+    img[3, :] = 1.0  # a wall across the image
+    with pytest.raises(ValueError, match=r"seed \(3, 2\) is a boundary pixel"):
+        seed_fill(img, (3, 2), 5.0, boundary=1.0)
+    img[3, 2] = 1.05  # within the tolerance of the boundary value: still boundary
+    with pytest.raises(ValueError, match="boundary pixel"):
+        seed_fill(img, (3, 2), 5.0, boundary=1.0, tolerance=0.1)
+    # just outside the tolerance it is a gap in the wall, and the fill floods both sides
+    got = seed_fill(img, (3, 2), 5.0, boundary=1.0, tolerance=0.01)
+    assert (got[:3] == 5).all() and (got[4:] == 5).all() and got[3, 2] == 5
+    rgb = np.zeros((5, 5, 3), np.uint8)
+    rgb[2] = (9, 9, 9)
+    with pytest.raises(ValueError, match="boundary pixel"):
+        seed_fill(rgb, (2, 0), (1, 1, 1), boundary=(9, 9, 9))
+    rgb[2, 0] = (9, 9, 8)  # one channel differs: not a boundary pixel
+    assert (seed_fill(rgb, (2, 0), (1, 1, 1), boundary=(9, 9, 9))[0] == 1).all()
+    # a seed that already has the fill value is filled from like any other
+    img = np.zeros((4, 4), np.uint8)
+    img[0, 0] = 5
+    assert (seed_fill(img, (0, 0), 5, boundary=1) == 5).all()
 
 
 def test_eight_connected_fill_leaks_through_a_diagonal_gap():

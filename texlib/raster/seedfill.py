@@ -79,7 +79,8 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
         boundary-defined region, every pixel connected to the seed without crossing a
         boundary pixel (every channel within ``tolerance`` of ``boundary``) or a pixel that
         already has the fill value, as in the lecture notes' stack algorithm; inner boundaries are
-        not crossed.
+        not crossed. The seed must not be a boundary pixel (an error: it is inside no
+        region). A seed that already has the fill value is filled from as any other.
     tolerance : float or None
         Non-negative, finite, in the image's units; None (as in scikit-image) means 0, an
         exact match.
@@ -93,10 +94,12 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
 
     Raises
     ------
-    TypeError
-        If ``image`` is not a real-valued array, or ``seed`` not a pair of integers.
-    ValueError
-        If ``image`` is empty, not 2-D or 3-D, or too large; ``seed`` is outside it;
+    texlib.ArgumentTypeError
+        (a ``TypeError``) If ``image`` is not a real-valued array, or ``seed`` not a pair of
+        integers.
+    texlib.InvalidArgumentError
+        (a ``ValueError``) If ``image`` is empty, not 2-D or 3-D, or too large; ``seed`` is outside it or,
+        with ``boundary``, a boundary pixel;
         ``connectivity`` is not 4 or 8; ``tolerance`` is negative or not finite; ``value``
         or ``boundary`` has the wrong length, is not finite or not representable.
 
@@ -173,6 +176,15 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
         lo, hi = np.ceil(lo), np.floor(hi)
     else:  # bounds in the image's precision, as a comparison in that type (and skimage) has
         lo, hi = lo.astype(dtype).astype(np.float64), hi.astype(dtype).astype(np.float64)
+
+    if boundary is not None:
+        at_seed = work[r, c].astype(np.float64).reshape(channels)
+        if np.all((at_seed >= lo) & (at_seed <= hi)):
+            raise InvalidArgumentError(
+                f"seed {(r, c)} is a boundary pixel (within tolerance of boundary={boundary!r}): "
+                "a boundary-defined fill starts inside the region it fills; a seed on the "
+                "boundary belongs to no region (the stack algorithm would flood both sides)"
+            )
 
     rt = runtime(ctx)
     facts = rt.facts
