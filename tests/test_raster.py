@@ -865,3 +865,64 @@ def test_coverage_and_mask_on_vertices_with_ties(kind):
             assert_array_equal(mask.astype(bool), ref.polygon_mask(shape, contours, rule))
             cover = fill_polygon(shape, contours, rule=rule, antialias=True)
             assert_allclose(cover, ref.coverage_exact(shape, contours, rule), atol=ATOL_COVER)
+
+
+# ------------------------------------------------------------------------------ degenerate
+
+
+def _collinear_sets(rng, count, grid, n_points, span=40):
+    """``count`` sets of ``n_points`` points on one line, on a ``1/grid`` grid: a start and a
+    primitive direction on the grid, and integer multiples of it."""
+    sets = []
+    while len(sets) < count:
+        start = rng.integers(-8 * grid, (span + 8) * grid, 2)
+        step = rng.integers(-12 * grid, 12 * grid + 1, 2)
+        if not step.any():
+            continue
+        step //= np.gcd(abs(int(step[0])), abs(int(step[1])))
+        k = rng.integers(-6 * grid, 6 * grid + 1, n_points)
+        pts = (start + k[:, None] * step) / grid
+        if grid == 1 and len(sets) % 2:
+            pts = pts + 0.5  # half-integers: lines through pixel centres
+        sets.append(pts)
+    return sets
+
+
+@pytest.mark.parametrize("grid", [1, 2, 256])
+def test_collinear_triangles_and_polygons_own_no_pixel(grid):
+    rng = np.random.default_rng(300 + grid)
+    shape = (48, 48)
+    triangles = _collinear_sets(rng, 1500, grid, 3)
+    # all at once in one launch (10k-triangle path) and each polygon on its own
+    verts = np.concatenate(triangles)
+    tri = np.arange(len(verts)).reshape(-1, 3)
+    canvas = fill_triangles(shape, verts, tri, np.ones(len(verts)))
+    assert not canvas.any()
+    assert not fill_polygon(shape, np.stack(triangles)).any()
+    for pts in _collinear_sets(rng, 200, grid, 5):
+        for rule in ("nonzero", "evenodd"):
+            assert not fill_polygon(shape, pts, rule=rule).any()
+        assert_allclose(fill_polygon(shape, pts, antialias=True), 0.0, rtol=0, atol=ATOL_COVER)
+
+
+def test_a_degenerate_triangle_beside_a_real_one_changes_nothing():
+    rng = np.random.default_rng(7)
+    shape = (32, 32)
+    real = np.array([[3.5, 2.5], [29.5, 11.5], [8.5, 30.5]])
+    want = fill_triangles(shape, real, [(0, 1, 2)], np.ones(3))
+    for pts in _collinear_sets(rng, 50, 1, 3, span=30):
+        verts = np.concatenate([real, pts])
+        got = fill_triangles(shape, verts, [(0, 1, 2), (3, 4, 5)], np.ones(6) * 2.0)
+        assert_array_equal(got > 0, want > 0)
+
+
+@pytest.mark.parametrize("grid", [1, 2, 8])
+def test_centres_on_edges_follow_the_exact_top_left_rule(grid):
+    # vertices on a fine grid put many pixel centres exactly on edges
+    rng = np.random.default_rng(40 + grid)
+    shape = (40, 40)
+    for _ in range(30):
+        pts = rng.integers(0, 40 * grid, (int(rng.integers(3, 9)), 2)) / grid + 0.5 / grid
+        for rule in ("nonzero", "evenodd"):
+            want = ref.polygon_mask(shape, [pts], rule)
+            assert_array_equal(fill_polygon(shape, pts, rule=rule) > 0, want)

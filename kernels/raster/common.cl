@@ -50,6 +50,22 @@ static inline int tl_raster_ceil_int(rreal v)
     return t + (((rreal)t < v) ? 1 : 0);
 }
 
+// x where the edge from its top (xt, yt) to its bottom (xb, yb), yt < yb, crosses the row
+// y = sy, as one quotient
+//     x = (xt (yb - sy) + xb (sy - yt)) / (yb - yt)
+// whose numerator is exact when the vertices lie on a 2^-m grid small enough for the
+// products (integers and half-integers below about 2^24, 1/256ths below 2^16...): x is then
+// the exact crossing rounded once, the same bits for every edge on the same line, so a
+// zero-area (collinear) polygon owns no pixel and the top-left rule decides centres on an
+// edge exactly. (x = xt + (xb - xt) u rounds u first, so collinear edges disagreed by an
+// ulp and owned the pixel centres on their line.) A vertical edge gives xt itself.
+static inline rreal tl_raster_cross_x(rreal xt, rreal yt, rreal xb, rreal yb, rreal sy)
+{
+    if (xt == xb)
+        return xt;
+    return (xt * (yb - sy) + xb * (sy - yt)) / (yb - yt);
+}
+
 // Sorts the pairs (key[i], id[i]), i < n, by key then id, moving both arrays: insertion sort
 // when the list is nearly sorted (full == 0: an active edge list changes little from one row
 // to the next), heapsort when it is not (full != 0), so the worst case is O(n log n).

@@ -16,10 +16,11 @@
 // Binary mode (scanline_fill_spans): row r is sampled at
 // sy = r + 0.5. An edge (xt, yt) -> (xb, yb) crosses it when yt <= sy < yb (half-open: a
 // centre on a vertex belongs to the edge below it), at
-//     x = xt + (xb - xt) * ((sy - yt) / (yb - yt))
-// the lecture notes' edge coherence x[i+1] = x[i] + 1/k evaluated from the edge's top, so no
+//     x = (xt (yb - sy) + xb (sy - yt)) / (yb - yt)        (tl_raster_cross_x)
+// the lecture notes' edge coherence x[i+1] = x[i] + 1/k evaluated afresh on each row, so no
 // error accumulates along the edge, in this exact form and order (FP contraction off) so that
-// an edge shared by two polygons gives the same x in both. The crossing becomes the first
+// an edge shared by two polygons gives the same x in both, and edges on one line the same x
+// (exactly, for vertices on a moderate binary grid: see raster/common.cl). The crossing becomes the first
 // column whose centre is at or right of it, k = ceil(x - 0.5): the pixel centres c + 0.5 >= x
 // are right of it. The winding number of pixel c is the sum of d over crossings with k <= c,
 // and the pixel is inside when it is non-zero (nonzero rule) or odd (even-odd rule). Together
@@ -368,7 +369,7 @@ __kernel void scanline_fill_spans(__global float* canvas, int rows, int cols, in
         for (int q = 0; q < n; ++q) {
             int e = act[q];
             rreal4 g = edge[e];
-            rreal x = g.x + (g.z - g.x) * ((sy - g.y) / (g.w - g.y));
+            rreal x = tl_raster_cross_x(g.x, g.y, g.z, g.w, sy);
             x = x < lo ? lo : (x > hi ? hi : x);
             int k = tl_raster_ceil_int(x - (rreal)0.5);
             k = k < 0 ? 0 : (k > cols ? cols : k);

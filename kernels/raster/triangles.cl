@@ -3,7 +3,8 @@
 // The lecture notes' Gouraud interpolation on their scanline fill (docs/lectures.md, Gouraud
 // shading and Filling): the value at the crossing of sample row sy = r + 0.5 with an edge
 // from its top vertex V_t to its bottom vertex V_b is interpolated along the edge,
-//     u = (sy - yt) / (yb - yt),   x = xt + (xb - xt) * u,   I = (1 - u) I_t + u I_b
+//     u = (sy - yt) / (yb - yt),   x = xt + (xb - xt) u,   I = (1 - u) I_t + u I_b
+// (x computed as the one quotient of tl_raster_cross_x, raster/common.cl)
 // (the notes' I_U = (1 - u) I_A + u I_B), and along the span between the left and right
 // crossings (xl, I_l), (xr, I_r) at each pixel centre cx = c + 0.5,
 //     v = (cx - xl) / (xr - xl),   I = (1 - v) I_l + v I_r
@@ -71,7 +72,7 @@ __kernel void triangle_gouraud_spans(__global float* canvas, int rows, int cols,
                 if (!(yt <= sy && sy < ybt) || found == 2) continue;
                 rreal xt = vxy[2 * top], xb = vxy[2 * bot];
                 rreal u = (sy - yt) / (ybt - yt);
-                cx[found] = xt + (xb - xt) * u;
+                cx[found] = tl_raster_cross_x(xt, yt, xb, ybt, sy);
                 cv[found] = ((rreal)1 - u) * val[top] + u * val[bot];
                 ++found;
             }

@@ -13,6 +13,7 @@ centre is ``(c + 0.5, r + 0.5)``; vertices are ``(x, y)``.
 from __future__ import annotations
 
 import itertools
+from fractions import Fraction
 
 import numpy as np
 
@@ -66,8 +67,9 @@ def winding_numbers(shape, contours):
     """Winding number of every pixel centre (int64, (rows, cols)).
 
     An edge from its top (xt, yt) to its bottom (xb, yb) counts for the centre (cx, cy) when
-    ``yt <= cy < yb`` and its crossing ``x = xt + (xb - xt) * ((cy - yt) / (yb - yt))`` is at
-    or left of the centre, ``x <= cx``; it adds +1 when the contour runs down, -1 up.
+    ``yt <= cy < yb`` and its crossing ``x = xt + (xb - xt) (cy - yt) / (yb - yt)`` is at or
+    left of the centre, ``x <= cx``, decided exactly (in rational arithmetic where the float64
+    crossing is within 1e-9 of the centre); it adds +1 when the contour runs down, -1 up.
     Horizontal edges never count. This is the top-left rule.
     """
     rows, cols = shape
@@ -78,8 +80,18 @@ def winding_numbers(shape, contours):
     for k in range(len(d)):
         active = (yt[k] <= cy) & (cy < yb[k])  # (rows, 1)
         x = xt[k] + (xb[k] - xt[k]) * ((cy - yt[k]) / (yb[k] - yt[k]))
-        w += d[k] * (active & (x <= cx))
+        left = x <= cx
+        close = active & (np.abs(x - cx) <= 1e-9 * np.maximum(1.0, np.abs(cx)))
+        for r, c in zip(*np.nonzero(close), strict=True):
+            left[r, c] = _exactly_left(xt[k], yt[k], xb[k], yb[k], cx[0, c], cy[r, 0])
+        w += d[k] * (active & left)
     return w
+
+
+def _exactly_left(xt, yt, xb, yb, cx, cy) -> bool:
+    """Whether the edge's crossing of row cy is at or left of cx, in exact arithmetic."""
+    xt, yt, xb, yb, cx, cy = (Fraction(float(v)) for v in (xt, yt, xb, yb, cx, cy))
+    return xt + (xb - xt) * (cy - yt) / (yb - yt) <= cx
 
 
 def polygon_mask(shape, contours, rule="nonzero"):

@@ -257,8 +257,11 @@ def fill_polygon(
     start and leave on the row they end, steps 4-5 and 9), so each row only touches the
     edges that cross it; it sorts the row's crossings (insertion sort on the previous row's
     order) and fills the spans (step 7). Binary crossings sit at
-    ``x = xt + (xb - xt) * ((y - yt) / (yb - yt))`` for
-    the row's sample ``y = r + 0.5`` and cover the pixels from ``ceil(x - 0.5)``. The
+    ``x = (xt (yb - y) + xb (y - yt)) / (yb - yt)`` for the row's sample ``y = r + 0.5``
+    and cover the pixels from ``ceil(x - 0.5)``; for vertices on a moderate binary grid
+    (integers, halves, ... 1/256ths below 2^16) that quotient is the exact crossing rounded
+    once, so centres on an edge follow the top-left rule exactly and a zero-area
+    (collinear) contour owns no pixel. The
     coverage mode sweeps each row strip between piece ends and crossings, so overlapping and
     self-intersecting contours follow ``rule`` exactly, and integrates every piece's covered
     area in closed form; the terms are summed in fixed point (2^-28), so the result does not

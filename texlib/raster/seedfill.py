@@ -98,10 +98,10 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
         (a ``TypeError``) If ``image`` is not a real-valued array, or ``seed`` not a pair of
         integers.
     texlib.InvalidArgumentError
-        (a ``ValueError``) If ``image`` is empty, not 2-D or 3-D, or too large; ``seed`` is outside it or,
-        with ``boundary``, a boundary pixel;
-        ``connectivity`` is not 4 or 8; ``tolerance`` is negative or not finite; ``value``
-        or ``boundary`` has the wrong length, is not finite or not representable.
+        (a ``ValueError``) If ``image`` is empty, not 2-D or 3-D, or too large; ``seed``
+        is outside it or, with ``boundary``, a boundary pixel; ``connectivity`` is not 4
+        or 8; ``tolerance`` is negative or not finite; ``value`` or ``boundary`` has the
+        wrong length, is not finite or not representable.
 
     Notes
     -----
