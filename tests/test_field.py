@@ -219,6 +219,51 @@ def test_region_far_from_origin_equals_whole():
     assert_array_equal(tile, whole[32:64, 16:32])
 
 
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+@pytest.mark.parametrize("x0", [0.3, 1e4, 1e4 + 0.123, 1e8, 1e8 + 0.77, -3e7, 123456.789])
+def test_regions_off_the_origin_at_any_density_equal_the_whole(precision, x0):
+    # non-dyadic pitches (1000 or 300 pixels per unit) far from the origin: the bounds carry
+    # float64 rounding at that magnitude, and the grid still snaps to the same pitch
+    rng = np.random.default_rng(int(abs(x0)) % 1000)
+    x, _ = tl.coords()
+    field = tl.stack(tl.perlin(scale=0.37, seed=3), tl.value_noise(scale=2.1, seed=2) + x)
+    for per_unit_x, per_unit_y in [(1000, 300), (300, 1000), (640, 7)]:
+        cols, rows = per_unit_x // 4, 8
+        y0 = -x0 / 3
+        region = (x0, y0, x0 + cols / per_unit_x, y0 + rows / per_unit_y)
+        whole = field.render((rows, cols), region=region, precision=precision)
+        for _ in range(4):
+            c0, c1 = sorted(rng.choice(cols + 1, 2, replace=False))
+            r0, r1 = sorted(rng.choice(rows + 1, 2, replace=False))
+            tile = field.render(
+                (r1 - r0, c1 - c0),
+                region=(
+                    x0 + c0 / per_unit_x,
+                    y0 + r0 / per_unit_y,
+                    x0 + c1 / per_unit_x,
+                    y0 + r1 / per_unit_y,
+                ),
+                precision=precision,
+            )
+            assert_array_equal(tile, whole[r0:r1, c0:c1])
+
+
+def test_which_axes_are_canonical():
+    from fractions import Fraction
+
+    from texlib.graph.grid import axis_grid
+
+    assert axis_grid(0.0, 1.0, 1000).exact
+    assert axis_grid(1e8 + 0.25, 1e8 + 0.5, 250).exact  # 1e-3 pitch at 1e8
+    assert not axis_grid(np.pi, 2 * np.pi, 1000).exact  # pitch pi/1000: no fraction
+    assert not axis_grid(0.1234567, 0.5, 3).exact  # start off the pitch's grid
+    grid = axis_grid(1e8 + 0.25, 1e8 + 0.5, 250)
+    assert (grid.origin, grid.pitch, grid.offset) == (0.0, 0.001, 100000000250)
+    shifted = axis_grid(1e4 + 0.123, 1e4 + 0.373, 75)  # 300 per unit: phase 9/10 pixel
+    assert shifted.exact and shifted.offset == 3000036
+    assert shifted.origin == float(Fraction(9, 10) * Fraction(1, 300))
+
+
 def test_sample_equals_render_at_pixel_centres():
     field = _marble_like()
     shape = (24, 40)

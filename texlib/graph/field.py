@@ -201,7 +201,13 @@ class Field:
             ``(x0, y0, x1, y1)`` in texture coordinates, ``x1 > x0`` and ``y1 > y0``; default
             the unit square. Pixel ``(r, c)`` samples ``x = x0 + (c + 0.5) (x1 - x0) / cols``,
             ``y = y0 + (r + 0.5) (y1 - y0) / rows``. A region rendered alone equals the same
-            pixels of a larger render on the same pixel grid, bit for bit.
+            pixels of a larger render on the same pixel grid, bit for bit, when that grid is
+            exact on both axes: its pitch ``(x1 - x0) / cols`` is a fraction ``p/q`` with
+            ``q <= 2**24`` (any decimal bounds and pixel counts are) and its pixel edges
+            fall on multiples of the pitch, or a simple phase ``a/b`` pixel off them with
+            ``b <= 32`` (``x0 = 10000.123`` at 300 pixels per unit), to within what float64
+            carries at that magnitude (1000 pixels per unit stay exact beyond 1e8). Other
+            grids (a pitch of ``pi / 1000``) are rendered as accurately, without that promise.
         halo : int
             Pixels added on every side, in [0, 65536]: the result is
             ``(rows + 2 halo, cols + 2 halo)``, the region grown by ``halo`` pixels on the
@@ -231,9 +237,14 @@ class Field:
 
         Raises
         ------
-        TypeError, ValueError
-            For a bad shape, region, halo, dtype, precision or ``out``; a float64 request
-            on a device without fp64.
+        texlib.ArgumentTypeError, texlib.InvalidArgumentError
+            (``TypeError``, ``ValueError``) For a bad shape, region, halo, dtype, precision
+            or ``out``; a float64 request on a device without fp64.
+        texlib.AllocationError
+            (a ``MemoryError``) If the output is larger than the device can allocate at once
+            or than the host has free; render it in parts with ``region=`` then.
+        texlib.DeviceError
+            If the OpenCL device fails (the message names the operation).
         """
         from .render import render
 

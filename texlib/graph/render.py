@@ -8,6 +8,7 @@ program, build (or fetch) its kernels for the context, pack the graph's numbers 
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 
 import numpy as np
@@ -62,7 +63,7 @@ def compile_field(
 
 def _grown(grid: AxisGrid, halo: int) -> AxisGrid:
     """The same pixel grid starting ``halo`` pixels earlier (shared pixels: same numbers)."""
-    return AxisGrid(grid.origin, grid.offset - halo, grid.pitch)
+    return dataclasses.replace(grid, offset=grid.offset - halo)
 
 
 def _check_out(out: np.ndarray, shape: tuple[int, ...], dtype: np.dtype) -> np.ndarray:
