@@ -131,8 +131,9 @@ class Kernel:
                     )
             else:
                 try:
-                    value = p.dtype.type(value)
-                except (OverflowError, TypeError, ValueError) as err:
+                    with np.errstate(over="raise"):
+                        value = p.dtype.type(value)
+                except (OverflowError, TypeError, ValueError, FloatingPointError) as err:
                     raise InvalidArgumentError(
                         f"kernel {self.name}: {p.name}={value!r} is not a {p.dtype}: {err}"
                     ) from None

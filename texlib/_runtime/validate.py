@@ -6,6 +6,8 @@ import math
 import numbers
 import operator
 
+import numpy as np
+
 from ..errors import ArgumentTypeError, InvalidArgumentError
 
 __all__ = ["check_choice", "check_int", "check_real", "check_shape"]
@@ -59,7 +61,12 @@ def check_int(name, value, *, low=None, high=None):
 
 def check_choice(name, value, choices):
     """Return ``value`` if it is one of ``choices``, else raise ValueError listing them."""
-    if value not in choices:
+    try:
+        hash(value)  # an array or a list is no choice (and `in` would compare it element-wise)
+        known = value in choices
+    except TypeError:
+        known = False
+    if not known:
         listed = ", ".join(repr(c) for c in choices)
         raise InvalidArgumentError(f"{name} must be one of {listed}, got {value!r}")
     return value
@@ -82,3 +89,25 @@ def check_shape(name, shape, *, max_side=1 << 16):
     rows = check_int(f"{name}[0] (rows)", rows, low=1, high=max_side)
     cols = check_int(f"{name}[1] (cols)", cols, low=1, high=max_side)
     return rows, cols
+
+
+def check_coordinates(names, *values):
+    """Real coordinate arrays ``values`` (array_like) as broadcast float64 arrays; ``names``
+    names them together (``"x, y"``) in the errors."""
+    arrays = []
+    for value in values:
+        try:
+            arr = np.asarray(value)
+        except (TypeError, ValueError):
+            arr = None
+        if arr is None or arr.dtype == object or arr.dtype.kind not in "biuf":
+            shown = type(value).__name__ if arr is None else f"dtype {arr.dtype}"
+            raise ArgumentTypeError(f"{names} must be arrays of real numbers, got {shown}")
+        arrays.append(arr.astype(np.float64, copy=False))
+    try:
+        return np.broadcast_arrays(*arrays)
+    except ValueError:
+        shapes = ", ".join(str(a.shape) for a in arrays)
+        raise InvalidArgumentError(
+            f"{names} must broadcast together, got shapes {shapes}"
+        ) from None

@@ -17,7 +17,7 @@ import pyopencl as cl
 from .._runtime.buffers import OutputBuffer, aligned_empty
 from .._runtime.context import Runtime, runtime
 from .._runtime.memory import check_memory, opencl_operation
-from .._runtime.validate import check_choice, check_int, check_shape
+from .._runtime.validate import check_choice, check_coordinates, check_int, check_shape
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from . import codegen
 from .field import Field
@@ -141,7 +141,7 @@ def sample(
     precision: str = "float32",
 ) -> np.ndarray:
     """Evaluate ``field`` at points; see :meth:`texlib.Field.sample`."""
-    xs, ys = np.broadcast_arrays(np.asarray(x, np.float64), np.asarray(y, np.float64))
+    xs, ys = check_coordinates("x, y", x, y)
     shape = xs.shape
     rt, gen, order = compile_field(field, ctx, precision, np.float32, entry="points")
     n = xs.size

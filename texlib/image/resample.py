@@ -29,7 +29,7 @@ from .._runtime.buffers import OutputBuffer, copied_buffer, host_buffer, new_out
 from .._runtime.context import Runtime, on_clear_caches, runtime
 from .._runtime.launch import Kernel
 from .._runtime.memory import opencl_operation
-from .._runtime.validate import check_int, check_real, check_shape
+from .._runtime.validate import check_coordinates, check_int, check_real, check_shape
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from .arrays import MAX_SIDE, check_array, planes_of, to_layout, work_dtype
 from .border import Border, border_index, border_mode
@@ -503,7 +503,7 @@ def sample_bilinear(image, u, v, *, mode="wrap", cval=0.0, ctx=None):
     image = check_array(image)
     mode = border_mode(mode)
     cval = check_real("cval", cval)
-    us, vs = np.broadcast_arrays(np.asarray(u, np.float64), np.asarray(v, np.float64))
+    us, vs = check_coordinates("u, v", u, v)
     shape = us.shape
     n = us.size
     if n >= 2**31:

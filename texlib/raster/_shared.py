@@ -141,17 +141,30 @@ def check_value(name, value):
     """A real scalar (returns ``(array of 1, None)``) or a 1-D sequence of channel values
     (returns ``(array, channels)``)."""
     if isinstance(value, numbers.Real) and not isinstance(value, bool):
-        return np.array([check_real(name, value)]), None
+        return _in_float32(name, np.array([check_real(name, value)])), None
     arr = as_real_array(name, value)
     if arr.ndim == 0:
-        return np.array([check_real(name, float(arr))]), None
+        return _in_float32(name, np.array([check_real(name, float(arr))])), None
     if arr.ndim != 1 or arr.size == 0:
         raise InvalidArgumentError(
             f"{name} must be a number or a 1-D sequence of channel values, got {value!r}"
         )
     if not np.isfinite(arr).all():
         raise InvalidArgumentError(f"{name} must be finite, got {value!r}")
-    return arr, arr.size
+    return _in_float32(name, arr), arr.size
+
+
+_FLOAT32_MAX = float(np.finfo(np.float32).max)
+
+
+def _in_float32(name, arr):
+    """``arr`` after checking that the float32 canvas can hold its values."""
+    if np.abs(arr).max(initial=0.0) > _FLOAT32_MAX:
+        raise InvalidArgumentError(
+            f"{name} must fit float32 (|value| <= {_FLOAT32_MAX:.4g}), the canvas's type; "
+            f"got {arr.tolist()!r}"
+        )
+    return arr
 
 
 def check_out(out, shape):
