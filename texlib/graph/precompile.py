@@ -7,6 +7,7 @@ from collections.abc import Callable, Iterable
 import numpy as np
 
 from .._runtime.context import runtime
+from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_int
 from .._runtime.warm import build_programs
 from ..errors import ArgumentTypeError
@@ -17,6 +18,7 @@ from .render import compile_field
 __all__ = ["precompile"]
 
 
+@opencl_operation("precompile")
 def precompile(
     fields: Iterable[Field],
     *,
