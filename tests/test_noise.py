@@ -422,9 +422,12 @@ def test_positions_beyond_the_split_limit_clamp_like_the_reference():
 
 
 def _grid_points(region, nan_row):
+    # the render's own pixel positions (texlib/graph/grid.py: canonical where the grid is)
+    from texlib.graph.grid import axis_grid
+
     x0, y0, x1, y1 = region
-    xs = x0 + (np.arange(64) + 0.5) * ((x1 - x0) / 64)
-    ys = y0 + (np.arange(64) + 0.5) * ((y1 - y0) / 64)
+    xs = axis_grid(x0, x1, 64).positions(64)
+    ys = axis_grid(y0, y1, 64).positions(64)
     X, Y = np.meshgrid(xs, ys)
     if nan_row:
         Y[5] = np.nan
