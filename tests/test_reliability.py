@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pyopencl as cl
 import pytest
+from numpy.testing import assert_array_equal
 
 import texlib as tl
 from texlib._runtime import memory
@@ -87,23 +88,32 @@ def test_no_builtin_value_or_type_error_is_raised_on_purpose():
 # --------------------------------------------------------------------------- allocations
 
 
-def test_output_beyond_the_largest_allocation_is_refused_before_allocating():
-    # 65536 x 33000 float32 is 8.06 GiB; PoCL's largest buffer here is smaller or equal
-    facts = runtime().facts
-    rows, cols = 65536, max(33000, facts.max_alloc_bytes // (4 * 65536) + 1)
-    with pytest.raises(tl.AllocationError) as caught:
-        tl.white_noise().render((rows, cols))
-    err = caught.value
-    assert isinstance(err, MemoryError)
-    assert isinstance(err, tl.DeviceError)
-    assert err.requested == rows * cols * 4
-    assert err.limit == facts.max_alloc_bytes
-    assert "region=" in str(err)
+def test_renders_beyond_the_largest_allocation_go_in_bands_with_the_same_bits():
+    x, _ = tl.coords()
+    field = tl.stack(tl.fbm(tl.perlin(scale=5, seed=2), octaves=4), tl.voronoi(scale=7) + x)
+    region = (np.pi, 0.1, 2 * np.pi, 1.3)  # a grid that is not exact for regions
+    whole = field.render((300, 257), region=region)
+    for rows_per_band in (1, 33, 64, 299):
+        with simulate_device(max_alloc_bytes=257 * 2 * 4 * rows_per_band):
+            assert_array_equal(field.render((300, 257), region=region), whole)
+            out = np.empty_like(whole)
+            assert field.render((300, 257), region=region, out=out) is out
+            assert_array_equal(out, whole)
+    # one row beyond the limit cannot be split
+    with simulate_device(max_alloc_bytes=100), pytest.raises(tl.AllocationError) as caught:
+        field.render((4, 257))
+    assert isinstance(caught.value, MemoryError)
+    assert caught.value.limit == 100
+
+
+def test_host_memory_bounds_a_banded_render(monkeypatch):
+    monkeypatch.setattr(memory, "available_host_bytes", lambda: 1 << 20)
+    with pytest.raises(tl.AllocationError, match="host memory") as caught:
+        tl.white_noise().render((1024, 1024))
+    assert caught.value.requested == 1024 * 1024 * 4
 
 
 CALLS = {
-    "render": lambda: tl.perlin().render((1024, 1024)),
-    "render out=": lambda: tl.perlin().render((1024, 1024), out=np.empty((1024, 1024), np.float32)),
     "sample": lambda: tl.perlin().sample(np.zeros(300_000), np.zeros(300_000)),
     "gaussian": lambda: tl.gaussian(np.zeros((600, 600), np.float32), 2.0),
     "median": lambda: tl.median(np.zeros((600, 600), np.float32), 3),

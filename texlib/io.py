@@ -42,7 +42,7 @@ import OpenImageIO as oiio  # noqa: N813 (the name its own docs use)
 
 from .errors import ArgumentTypeError, FileError, InvalidArgumentError, MissingFileError
 
-__all__ = ["read_image", "write_image"]
+__all__ = ["read_image", "write_image", "write_tiled"]
 
 # bits -> stored NumPy dtype, per supported suffix.
 _STORAGE: dict[str, dict[int, type[np.generic]]] = {
@@ -351,3 +351,12 @@ def _write_oiio(final: Path, tmp: Path, data: np.ndarray) -> None:
         message = out.geterror()  # always fetched: OIIO complains about unread errors
     if not ok:
         raise FileError(f"OpenImageIO could not write {str(final)!r}: {message or 'unknown error'}")
+
+
+def write_tiled(path, source, **options):
+    """Write a field, Dask array or array as a tiled (optionally MIP-mapped) file, streamed
+    in bands with bounded memory: :func:`texlib.tiles.writers.write_tiled` (its docstring
+    lists the options; ``.exr``, ``.tif`` and ``.zarr``)."""
+    from .tiles.writers import write_tiled as write
+
+    return write(path, source, **options)

@@ -52,6 +52,7 @@ def check_memory(
     outputs: Sequence[int] = (),
     scratch: Sequence[int] = (),
     inputs: Sequence[int] = (),
+    host: Sequence[int] = (),
 ) -> None:
     """Refuse an operation whose buffers cannot all be allocated.
 
@@ -66,7 +67,9 @@ def check_memory(
     scratch : sequence of int
         Bytes of each buffer the device allocates itself.
     inputs : sequence of int
-        Bytes of each existing host array the device reads.
+        Bytes of each existing host array (or part of one) the device sees as a buffer.
+    host : sequence of int
+        Bytes of each new host array the device sees only in parts (given in ``inputs``).
 
     Raises
     ------
@@ -76,9 +79,9 @@ def check_memory(
         the host has free.
     """
     buffers = [int(n) for n in (*outputs, *scratch, *inputs)]
-    if not buffers:
+    if not buffers and not host:
         return
-    largest = max(buffers)
+    largest = max(buffers, default=0)
     if largest > facts.max_alloc_bytes:
         raise AllocationError(
             f"{what} (one buffer)",
@@ -93,7 +96,7 @@ def check_memory(
             facts.global_mem_bytes,
             f"that is more than the memory of {facts.name!r}; {_SMALLER}",
         )
-    new_host = sum(int(n) for n in outputs)
+    new_host = sum(int(n) for n in (*outputs, *host))
     if facts.host_unified_memory:
         new_host += sum(int(n) for n in scratch)
     free = available_host_bytes()

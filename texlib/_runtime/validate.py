@@ -111,3 +111,8 @@ def check_coordinates(names, *values):
         raise InvalidArgumentError(
             f"{names} must broadcast together, got shapes {shapes}"
         ) from None
+
+
+def is_dask_array(value: object) -> bool:
+    """Whether ``value`` is a ``dask.array.Array`` (without importing Dask)."""
+    return type(value).__module__.startswith("dask.") and hasattr(value, "map_overlap")

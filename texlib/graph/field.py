@@ -290,6 +290,57 @@ class Field:
 
         return sample(self, x, y, ctx=ctx, precision=precision)
 
+    def to_dask(
+        self,
+        shape: tuple[int, int],
+        *,
+        chunks: int | tuple[int, int] = 2048,
+        region: tuple[float, float, float, float] | None = None,
+        dtype: np.typing.DTypeLike = np.float32,
+        precision: str = "float32",
+    ) -> Any:
+        """The render of this field as a lazy ``dask.array.Array`` of exact blocks.
+
+        Parameters
+        ----------
+        shape : (int, int)
+            ``(rows, cols)`` of the whole render, each in [1, 2**40]: only blocks are ever
+            allocated, so the whole may be far larger than memory.
+        chunks : int or (int, int)
+            Block rows and columns, each in [1, 65536] (default 2048: 16 MiB of float32).
+            Larger blocks cost fewer launches; smaller ones less memory per worker.
+        region, dtype, precision
+            As in :meth:`render`.
+
+        Returns
+        -------
+        dask.array.Array
+            ``(rows, cols)`` or ``(rows, cols, channels)``. Every block equals those pixels
+            of one whole :meth:`render` of ``shape`` over ``region``, bit for bit, on any
+            pixel grid (blocks are offsets on the whole render's grid). The task graph
+            holds the pickled field graph only; each worker builds its own OpenCL context
+            and kernels on first use.
+
+        Raises
+        ------
+        texlib.ArgumentTypeError, texlib.InvalidArgumentError
+            For a bad shape, chunks, region, dtype or precision.
+        ImportError
+            If Dask is not installed (``pip install 'texlib[tiles]'``).
+
+        Examples
+        --------
+        >>> import texlib as tl
+        >>> big = tl.fbm(tl.perlin(scale=64, seed=1), octaves=6).to_dask((8192, 8192))
+        >>> big.chunksize, big.dtype.name
+        ((2048, 2048), 'float32')
+        """
+        from ..tiles.arrays import field_to_dask
+
+        return field_to_dask(
+            self, shape, chunks=chunks, region=region, dtype=dtype, precision=precision
+        )
+
     def __repr__(self) -> str:
         return f"<texlib.Field {self.describe()}>"
 

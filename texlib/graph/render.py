@@ -100,35 +100,95 @@ def render(
     rt, gen, order = compile_field(field, ctx, precision, dtype)
     gx = _grown(axis_grid(x0, x1, cols), halo)
     gy = _grown(axis_grid(y0, y1, rows), halo)
-    rows, cols = rows + 2 * halo, cols + 2 * halo
+    return _render_grids(rt, gen, order, gx, gy, rows + 2 * halo, cols + 2 * halo, out)
+
+
+def render_window(
+    field: Field,
+    shape: tuple[int, int],
+    window: tuple[int, int, int, int],
+    *,
+    region: Sequence[float] | None = None,
+    dtype: np.typing.DTypeLike = np.float32,
+    ctx: object = None,
+    precision: str = "float32",
+) -> np.ndarray:
+    """Rows ``r0:r1`` and columns ``c0:c1`` (``window = (r0, r1, c0, c1)``) of the render
+    of ``field`` at ``shape`` over ``region``, with the bits of those pixels of the whole
+    render on any pixel grid (the window is an offset on the whole render's grid, not a
+    region of its own). ``shape`` may exceed what one render allocates: only the window is
+    computed. Rows and columns may also extend past the render (``r0 < 0``), as a halo."""
+    rows, cols = check_shape("shape", shape, max_side=1 << 40)
+    r0, r1, c0, c1 = (int(v) for v in window)
+    if not (r1 > r0 and c1 > c0):
+        raise InvalidArgumentError(f"window must have r1 > r0 and c1 > c0, got {window!r}")
+    x0, y0, x1, y1 = check_region(region)
+    rt, gen, order = compile_field(field, ctx, precision, dtype)
+    gx = _grown(axis_grid(x0, x1, cols), -c0)
+    gy = _grown(axis_grid(y0, y1, rows), -r0)
+    return _render_grids(rt, gen, order, gx, gy, r1 - r0, c1 - c0, None)
+
+
+def _render_grids(
+    rt: Runtime,
+    gen: codegen.Generated,
+    order: list[Field],
+    gx: AxisGrid,
+    gy: AxisGrid,
+    rows: int,
+    cols: int,
+    out: np.ndarray | None,
+) -> np.ndarray:
+    """Render ``rows`` x ``cols`` pixels of the grids ``gx``, ``gy`` into ``out`` (or a new
+    array), in bands of rows where one buffer of the whole would pass the device's largest
+    allocation: the bands are offsets on the same grid, so the result has the same bits."""
     out_shape = (rows, cols) if gen.channels == 1 else (rows, cols, gen.channels)
+    row_bytes = cols * gen.channels * gen.out_dtype.itemsize
+    band = _band_rows(rt.facts.max_alloc_bytes, row_bytes, rows)
+    what = f"{rows}x{cols} render"
     if out is None:
-        nbytes = rows * cols * gen.channels * gen.out_dtype.itemsize
-        check_memory(rt.facts, f"{rows}x{cols} render", outputs=[nbytes])
+        # the device sees one band at a time; the host holds the whole result
+        check_memory(rt.facts, what, host=[rows * row_bytes], inputs=[band * row_bytes])
         out = aligned_empty(out_shape, gen.out_dtype)
     else:
         out = _check_out(out, out_shape, gen.out_dtype)
-        check_memory(rt.facts, f"{rows}x{cols} render", inputs=[out.nbytes])
+        check_memory(rt.facts, what, inputs=[band * row_bytes])
     coord = gen.coord_dtype.type
     kernel = codegen.kernel_for(rt, gen)
     bx, by = codegen.field_block(gen.facts)
-    with OutputBuffer(rt, out) as buf:
-        kernel.launch(
-            rt.queue,
-            (-(-cols // (gen.width * bx)), -(-rows // (gen.facts.grid_rows * by))),
-            local_size=codegen.grid_local_size(gen.facts),
-            out=buf.buffer,
-            rows=rows,
-            cols=cols,
-            gx=gx.offset,
-            gy=gy.offset,
-            x0=coord(gx.origin),
-            y0=coord(gy.origin),
-            dx=coord(gx.pitch),
-            dy=coord(gy.pitch),
-            **codegen.pack_arguments(rt, gen, order),
-        )
+    arguments = codegen.pack_arguments(rt, gen, order)
+    for r0 in range(0, rows, band):
+        n = min(band, rows - r0)
+        with OutputBuffer(rt, out[r0 : r0 + n]) as buf:
+            kernel.launch(
+                rt.queue,
+                (-(-cols // (gen.width * bx)), -(-n // (gen.facts.grid_rows * by))),
+                local_size=codegen.grid_local_size(gen.facts),
+                out=buf.buffer,
+                rows=n,
+                cols=cols,
+                gx=gx.offset,
+                gy=gy.offset + r0,
+                x0=coord(gx.origin),
+                y0=coord(gy.origin),
+                dx=coord(gx.pitch),
+                dy=coord(gy.pitch),
+                **arguments,
+            )
     return out
+
+
+# bands start on 32-row boundaries, so every band's data stays 128-byte aligned
+_BAND_QUANTUM = 32
+
+
+def _band_rows(max_alloc: int, row_bytes: int, rows: int) -> int:
+    """Rows per launch: all of them when they fit one buffer, else the most that do (a
+    multiple of 32). A single row beyond the limit is refused by the memory check."""
+    if rows * row_bytes <= max_alloc:
+        return rows
+    fit = max_alloc // row_bytes
+    return max(fit - fit % _BAND_QUANTUM, min(fit, 1), 1)
 
 
 @opencl_operation("Field.sample")

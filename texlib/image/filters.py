@@ -39,7 +39,7 @@ from .._runtime.buffers import OutputBuffer, copied_buffer, host_buffer, new_out
 from .._runtime.context import Runtime, runtime
 from .._runtime.launch import Kernel
 from .._runtime.memory import opencl_operation
-from .._runtime.validate import check_int, check_real
+from .._runtime.validate import check_int, check_real, is_dask_array
 from ..errors import InvalidArgumentError
 from .arrays import to_layout
 from .border import MODES, Border, border_index, border_mode
@@ -253,6 +253,14 @@ def _taps(weights, origin):
     return (-origin, len(weights) - 1 - origin)
 
 
+def _on_dask(func, image, taps, mode, **kwargs):
+    """``func`` over the blocks of a Dask array ``image``, each grown by the halo ``taps``."""
+    from ..tiles.arrays import filter_dask
+
+    depth = tuple(max(-lo, hi, 0) for lo, hi in taps)
+    return filter_dask(func, image, depth, mode.name.lower(), kwargs)
+
+
 def gaussian_weights(sigma, truncate=4.0):
     """The 1-D Gaussian weights texlib (and scipy.ndimage.gaussian_filter) use.
 
@@ -350,8 +358,21 @@ def gaussian(
     truncate = check_real("truncate", truncate, low=0.0, low_open=True)
     mode = border_mode(mode)
     cval = _cval(cval)
-    rt = runtime(ctx)
     taps = _gaussian_taps(sigmas, truncate)
+    if is_dask_array(image):
+        return _on_dask(
+            gaussian,
+            image,
+            taps,
+            mode,
+            sigma=sigmas,
+            truncate=truncate,
+            cval=cval,
+            shape=shape,
+            region=region,
+            ctx=ctx,
+        )
+    rt = runtime(ctx)
     src = source_of(rt, image, shape, region, taps, mode, cval)
     return _finish(_run_gaussian(rt, src, sigmas, truncate, mode, cval), src, "same")
 
@@ -401,9 +422,13 @@ def box(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=N
     sizes = _pair("size", size, _size)
     mode = border_mode(mode)
     cval = _cval(cval)
-    rt = runtime(ctx)
     weights = [(np.full(s, 1.0 / s), s // 2) for s in sizes]
     taps = tuple(_taps(*w) for w in weights)
+    if is_dask_array(image):
+        return _on_dask(
+            box, image, taps, mode, size=sizes, cval=cval, shape=shape, region=region, ctx=ctx
+        )
+    rt = runtime(ctx)
     src = source_of(rt, image, shape, region, taps, mode, cval)
     (wy, ry0), (wx, rx0) = weights
     return _finish(_correlate(rt, src, wy, ry0, wx, rx0, mode, cval), src, "same")
@@ -479,8 +504,23 @@ def sharpen(
     truncate = check_real("truncate", truncate, low=0.0, low_open=True)
     mode = border_mode(mode)
     cval = _cval(cval)
+    taps = _gaussian_taps(sigmas, truncate)
+    if is_dask_array(image):
+        return _on_dask(
+            sharpen,
+            image,
+            taps,
+            mode,
+            sigma=sigmas,
+            amount=amount,
+            truncate=truncate,
+            cval=cval,
+            shape=shape,
+            region=region,
+            ctx=ctx,
+        )
     rt = runtime(ctx)
-    src = source_of(rt, image, shape, region, _gaussian_taps(sigmas, truncate), mode, cval)
+    src = source_of(rt, image, shape, region, taps, mode, cval)
     blurred = _run_gaussian(rt, src, sigmas, truncate, mode, cval)
     centre = _centre(src, mode, cval)
     real = src.planes.dtype.type
@@ -549,6 +589,20 @@ def _edges(
 ) -> np.ndarray:
     mode = border_mode(mode)
     cval = _cval(cval)
+    if is_dask_array(image):
+        func = laplacian if op == _LAPLACE else sobel
+        extra = {} if op == _LAPLACE else {"axis": {_SOBEL0: 0, _SOBEL1: 1}.get(op)}
+        return _on_dask(
+            func,
+            image,
+            ((-1, 1), (-1, 1)),
+            mode,
+            cval=cval,
+            shape=shape,
+            region=region,
+            ctx=ctx,
+            **extra,
+        )
     rt = runtime(ctx)
     src = source_of(rt, image, shape, region, ((-1, 1), (-1, 1)), mode, cval)
     out = _run_tile_kernel(rt, src, "filter/edges.cl", "edges_grid", (2, 2), {"op": op}, mode, cval)
@@ -689,8 +743,12 @@ def median(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ct
     ky, kx = _pair("size", size, _median_size)
     mode = border_mode(mode)
     cval = _cval(cval)
-    rt = runtime(ctx)
     taps = ((-(ky // 2), ky - 1 - ky // 2), (-(kx // 2), kx - 1 - kx // 2))
+    if is_dask_array(image):
+        return _on_dask(
+            median, image, taps, mode, size=(ky, kx), cval=cval, shape=shape, region=region, ctx=ctx
+        )
+    rt = runtime(ctx)
     src = source_of(rt, image, shape, region, taps, mode, cval)
     if ky == kx == 3:
         name, extra = "median3_grid", {}

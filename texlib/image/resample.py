@@ -602,3 +602,47 @@ def planar_uv(points, bounds, *, uv=(0.0, 0.0, 1.0, 1.0)):
     u = u0 + (r - r0) / (r1 - r0) * (u1 - u0)
     v = v0 + (s - s0) / (s1 - s0) * (v1 - v0)
     return u, v
+
+
+# ---- mip levels by bands (streamed pyramids) ---------------------------------------------------
+
+
+def mip_shape(shape: tuple[int, int]) -> tuple[int, int]:
+    """The shape of the mip level below a level of ``shape``: sides ``max(side // 2, 1)``."""
+    return max(shape[0] // 2, 1), max(shape[1] // 2, 1)
+
+
+def mip_footprint(in_shape: tuple[int, int], r0: int, r1: int) -> tuple[int, int]:
+    """The rows ``[lo, hi)`` of a level of ``in_shape`` that rows ``[r0, r1)`` of the level
+    below read (exact area footprints: two rows for even sides, up to three for odd)."""
+    ty, _ = _mip_tables(in_shape, mip_shape(in_shape))
+    rows = ty.idx[r0:r1]
+    return int(rows.min()), int(rows.max()) + 1
+
+
+@opencl_operation("mip_rows")
+def mip_rows(
+    band: np.ndarray, band_start: int, in_shape: tuple[int, int], r0: int, r1: int, *, ctx=None
+) -> np.ndarray:
+    """Rows ``[r0, r1)`` of the mip level below a level of ``in_shape``, from ``band``: the
+    rows ``band_start:`` of that level (all its columns, at least :func:`mip_footprint`).
+
+    The per-row tables are the whole level's, so the rows have the bits of
+    :func:`mipmaps`' level (integers rounded, ties to even, as there): a pyramid can be
+    streamed band by band with the result of one whole :func:`mipmaps` call.
+    """
+    band = check_array(band, "band")
+    out_shape = mip_shape(in_shape)
+    lo, hi = mip_footprint(in_shape, r0, r1)
+    if band.shape[1] != in_shape[1] or band_start > lo or band_start + band.shape[0] < hi:
+        raise InvalidArgumentError(
+            f"band must hold rows [{lo}, {hi}) and all {in_shape[1]} columns of the level, "
+            f"got rows [{band_start}, {band_start + band.shape[0]}) x {band.shape[1]}"
+        )
+    rt = runtime(ctx)
+    work = work_dtype(rt, band.dtype)
+    ty, tx = _mip_tables(in_shape, out_shape)
+    rows = _Table(ty.kind, ty.idx[r0:r1] - band_start, ty.weights[r0:r1])
+    planes = planes_of(np.ascontiguousarray(band), work)
+    out = _resize_planes(rt, planes, (r1 - r0, out_shape[1]), rows, tx, 0.0)
+    return to_layout(out, band.shape[2] if band.ndim == 3 else None, band.dtype)
