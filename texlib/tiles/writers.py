@@ -57,10 +57,12 @@ _WINDOW_PIXELS = 1 << 24
 
 
 class _Source:
-    """Bands of rows of what is written, in the stored dtype."""
+    """Bands of rows of what is written; ``rows``: the band height it reads best in (a Dask
+    array's chunk rows, so no chunk is computed twice), or 0 for any."""
 
-    def __init__(self, read: Callable[[int, int], np.ndarray], shape, channels, dtype):
+    def __init__(self, read: Callable[[int, int], np.ndarray], shape, channels, dtype, rows=0):
         self.read, self.shape, self.channels, self.dtype = read, shape, channels, dtype
+        self.rows = rows
 
 
 def _source(source, shape, region, precision, dtype) -> _Source:
@@ -106,7 +108,8 @@ def _source(source, shape, region, precision, dtype) -> _Source:
     if np.dtype(array.dtype).type not in (np.uint8, np.uint16, np.float16, np.float32, np.float64):
         raise ArgumentTypeError(f"source must be uint8, uint16 or float, got {array.dtype}")
     channels = 1 if array.ndim == 2 else array.shape[2]
-    return _Source(read, tuple(array.shape[:2]), channels, np.dtype(array.dtype))
+    rows = max(array.chunks[0]) if is_dask_array(array) else 0
+    return _Source(read, tuple(array.shape[:2]), channels, np.dtype(array.dtype), rows)
 
 
 def _stored_dtype(suffix: str, source_dtype: np.dtype, dtype) -> np.dtype:
@@ -171,6 +174,10 @@ class _OiioSink:
 
     def write(self, r0: int, band: np.ndarray) -> None:
         pixels = band.reshape(band.shape[0], band.shape[1], -1)
+        if memoryview(pixels).format[0] in "@=<>!":
+            # a view of an array Dask's distributed protocol rebuilt exports "=f": OpenImageIO
+            # takes only plain formats ("f"), which a copy has
+            pixels = pixels.copy()
         ok = self.out.write_tiles(0, self.width, r0, r0 + band.shape[0], 0, 1, pixels)
         message = self.out.geterror()
         if not ok:
@@ -452,7 +459,9 @@ def write_tiled(
                 raws.append(below)
                 reducer = _Reducer(level, below)
             band = None
-            for r0, r1 in _bands(level[0], tile):
+            # level 0 in the source's own bands (whole tile rows), the levels below by tile
+            step = -(-src.rows // tile) * tile if k == 0 and src.rows else tile
+            for r0, r1 in _bands(level[0], step):
                 band = reader(r0, r1)
                 sink.write(r0, band)
                 if below is not None:
