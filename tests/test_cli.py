@@ -57,6 +57,25 @@ def test_render_16_bit_region_and_errors(tmp_path, capsys):
         cli.main(["render", str(script), "-o", str(out), "--size", "0x8"])
 
 
+def test_render_tiled_pyramid(tmp_path, capsys):
+    import OpenImageIO as oiio  # noqa: N813
+
+    script = tmp_path / "tex.py"
+    script.write_text("import texlib as tl\nfield = tl.fbm(tl.perlin(scale=6, seed=2))\n")
+    out = tmp_path / "big.exr"
+    args = ["render", str(script), "-o", str(out), "--size", "300x200", "--tiled"]
+    assert cli.main([*args, "--pyramid", "--tile", "64"]) == 0
+    assert "MIP levels" in capsys.readouterr().out
+    want = tl.mipmaps(tl.fbm(tl.perlin(scale=6, seed=2)).render((200, 300)))
+    inp = oiio.ImageInput.open(str(out))
+    for k, level in enumerate(want):
+        assert inp.seek_subimage(0, k) and inp.spec().tile_width == 64
+        np.testing.assert_array_equal(inp.read_image(0, k, 0, 1, "float")[..., 0], level)
+    inp.close()
+    assert cli.main([*args, "--bits", "16"]) == 1
+    assert "--bits" in capsys.readouterr().err
+
+
 def test_gallery_renders_every_panel_and_an_index(tmp_path, capsys):
     from texlib.gallery import panels
 

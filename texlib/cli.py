@@ -82,6 +82,7 @@ def cmd_gallery(args):
 
 def cmd_render(args):
     """Render the field a Python file defines."""
+    from .errors import InvalidArgumentError
     from .gallery import build_progress, load_field
     from .graph.precompile import precompile
     from .io import write_image
@@ -89,6 +90,24 @@ def cmd_render(args):
     field, _ = load_field(args.file)
     precompile([field], precision=args.precision, jobs=1, progress=build_progress(print))
     start = time.perf_counter()
+    if args.tiled or args.pyramid:
+        from .io import write_tiled
+
+        if args.bits is not None:
+            raise InvalidArgumentError("--bits applies to plain images; --tiled stores float")
+        write_tiled(
+            args.output,
+            field,
+            shape=args.size,
+            region=args.region,
+            tile=args.tile,
+            pyramid=args.pyramid,
+            precision=args.precision,
+        )
+        seconds = time.perf_counter() - start
+        what = "tiled, with MIP levels" if args.pyramid else "tiled"
+        print(f"wrote {args.output} ({args.size[1]}x{args.size[0]} {what}, {seconds:.1f} s)")
+        return 0
     image = field.render(args.size, region=args.region, precision=args.precision)
     seconds = time.perf_counter() - start
     write_image(args.output, image, bits=args.bits)
@@ -129,6 +148,15 @@ def build_parser():
         default=None,
         help="bits per channel (PNG 8/16, TIFF 8/16/32, EXR 16/32)",
     )
+    render.add_argument(
+        "--tiled",
+        action="store_true",
+        help="stream a tiled file in bands (.exr, .tif or .zarr; sizes beyond memory)",
+    )
+    render.add_argument(
+        "--pyramid", action="store_true", help="with --tiled: add the MIP levels down to 1x1"
+    )
+    render.add_argument("--tile", type=int, default=512, help="with --tiled: tile side (512)")
     render.set_defaults(run=cmd_render)
     return parser
 
