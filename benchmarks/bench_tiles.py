@@ -6,7 +6,8 @@ render of the same pixels in the same run, then the streamed writes (a tiled EXR
 no compression, so the disk is not the compressor's bottleneck) with their peak resident
 memory measured in a fresh process. Writes ``benchmarks/results/tiles.md``.
 
-Run: ``python benchmarks/bench_tiles.py [--sizes 8192,32768] [--repeats 3]``.
+Run: ``python benchmarks/bench_tiles.py [--sizes 8192,32768,65536] [--repeats 3]`` (the
+65536^2 pyramid needs about 22 GiB of free disk in the temporary folder).
 """
 
 from __future__ import annotations
@@ -32,11 +33,11 @@ import texlib as tl  # noqa: E402
 CHUNK = 2048
 
 
-def material() -> tl.Field:
+def material(seed: int = 1) -> tl.Field:
     """fbm-8 of Perlin, cut by Voronoi edges, coloured by arithmetic (one channel)."""
     x, _ = tl.coords()
-    fbm = tl.fbm(tl.perlin(scale=16, seed=1), octaves=8)
-    edges = tl.smoothstep(0.0, 0.05, tl.voronoi(scale=24, seed=2, output="edge"))
+    fbm = tl.fbm(tl.perlin(scale=16, seed=seed), octaves=8)
+    edges = tl.smoothstep(0.0, 0.05, tl.voronoi(scale=24, seed=seed + 1, output="edge"))
     return tl.mix(0.2, 0.9, fbm * 0.5 + 0.5) * edges + 0.05 * x
 
 
@@ -59,6 +60,13 @@ def in_memory(side: int, repeats: int) -> dict[str, float]:
     shape = (side, side)
     out = np.empty(shape, np.float32)
     lazy = field.to_dask(shape, chunks=CHUNK)
+    seeds = iter(range(1000, 2000))
+
+    def fresh():
+        # a graph of new keys (another seed, the same kernel): the cluster keeps the results
+        # of a persisted graph, so repeating one would time nothing
+        return material(seed=next(seeds)).to_dask(shape, chunks=CHUNK)
+
     times = {"whole render": median_time(lambda: field.render(shape, out=out), repeats=repeats)}
     for threads in (1, 2):
         with dask.config.set(scheduler="threads", num_workers=threads):
@@ -70,11 +78,14 @@ def in_memory(side: int, repeats: int) -> dict[str, float]:
         distributed.Client(cluster) as client,
     ):
         # the blocks stay on the workers (persist) or come back to this process (compute)
-        times["2 worker processes, kept on workers"] = median_time(
-            lambda: distributed.wait(client.persist(lazy)), repeats=repeats
-        )
+        def kept():
+            blocks = client.persist(fresh())
+            distributed.wait(blocks)
+            del blocks  # released on the workers
+
+        times["2 worker processes, kept on workers"] = median_time(kept, repeats=repeats)
         times["2 worker processes, gathered here"] = median_time(
-            lambda: client.compute(lazy).result(), repeats=repeats
+            lambda: client.compute(fresh()).result(), repeats=repeats
         )
     return times
 
@@ -127,9 +138,12 @@ def streamed(side: int, how: str, folder: Path) -> dict[str, float]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sizes", default="8192,32768", help="sides streamed to disk")
+    parser.add_argument("--sizes", default="8192,32768,65536", help="sides streamed to disk")
     parser.add_argument("--memory-side", type=int, default=8192, help="side rendered in memory")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument(
+        "--cluster-max", type=int, default=32768, help="largest side also streamed from a cluster"
+    )
     parser.add_argument("--out", type=Path, default=HERE / "results" / "tiles.md")
     args = parser.parse_args(argv)
     side = args.memory_side
@@ -155,9 +169,9 @@ def main(argv: list[str] | None = None) -> int:
         "| side | source | Msamples/s (level 0) | seconds | file MiB | peak MiB | grown MiB |",
         "|---:|---|---:|---:|---:|---:|---:|",
     ]
-    with tempfile.TemporaryDirectory(dir=HERE) as folder:
+    with tempfile.TemporaryDirectory() as folder:
         for stream_side in (int(s) for s in args.sizes.split(",")):
-            for how in ("field", "cluster"):
+            for how in ("field", "cluster") if stream_side <= args.cluster_max else ("field",):
                 r = streamed(stream_side, how, Path(folder))
                 rate = stream_side * stream_side / r["seconds"] / 1e6
                 source = "field, 1 process" if how == "field" else "dask, 2 workers"

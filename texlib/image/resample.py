@@ -612,6 +612,13 @@ def mip_shape(shape: tuple[int, int]) -> tuple[int, int]:
     return max(shape[0] // 2, 1), max(shape[1] // 2, 1)
 
 
+def mip_footprints(in_shape: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    """For every row of the mip level below a level of ``in_shape``, the first and one past
+    the last row of that level it reads (both non-decreasing)."""
+    ty, _ = _mip_tables(in_shape, mip_shape(in_shape))
+    return ty.idx.min(axis=1), ty.idx.max(axis=1) + 1
+
+
 def mip_footprint(in_shape: tuple[int, int], r0: int, r1: int) -> tuple[int, int]:
     """The rows ``[lo, hi)`` of a level of ``in_shape`` that rows ``[r0, r1)`` of the level
     below read (exact area footprints: two rows for even sides, up to three for odd)."""

@@ -20,6 +20,7 @@ keeps the old file.
 
 from __future__ import annotations
 
+import concurrent.futures
 import contextlib
 import errno
 import os
@@ -38,7 +39,7 @@ from ..graph.codegen import PRECISIONS
 from ..graph.field import Field
 from ..graph.grid import check_region
 from ..graph.render import render_window
-from ..image.resample import mip_footprint, mip_rows, mip_shape
+from ..image.resample import mip_footprints, mip_rows, mip_shape
 
 __all__ = ["write_tiled"]
 
@@ -285,6 +286,7 @@ class _Reducer:
     def __init__(self, in_shape, sink: _RawLevel):
         self.in_shape, self.sink = in_shape, sink
         self.out_rows = mip_shape(in_shape)[0]
+        self.first, self.end = mip_footprints(in_shape)  # rows each output row reads
         self.done = 0  # rows of the level below emitted
         self.held: np.ndarray | None = None  # rows [held_start, ...) of this level
         self.held_start = 0
@@ -295,9 +297,7 @@ class _Reducer:
         else:
             self.held = np.concatenate([self.held, band])
         have = self.held_start + self.held.shape[0]
-        last = self.done
-        while last < self.out_rows and mip_footprint(self.in_shape, last, last + 1)[1] <= have:
-            last += 1
+        last = int(np.searchsorted(self.end, have, side="right"))  # rows whose input is here
         if last > self.done:
             held = self.held
             if held.dtype == np.float16:  # half levels: averaged in float, stored as half
@@ -306,7 +306,7 @@ class _Reducer:
             self.sink.append(rows.astype(self.held.dtype, copy=False))
             self.done = last
         if self.done < self.out_rows:  # keep only what the next rows read
-            lo = mip_footprint(self.in_shape, self.done, self.done + 1)[0]
+            lo = int(self.first[self.done])
             self.held = self.held[lo - self.held_start :]
             self.held_start = lo
 
@@ -447,6 +447,8 @@ def write_tiled(
     raws: list[_RawLevel] = []
     last_bands: list[tuple[int, np.ndarray]] = []
     done = 0
+    pending = None
+    writer = concurrent.futures.ThreadPoolExecutor(1, thread_name_prefix="texlib-write")
     try:
         reader: Callable[[int, int], np.ndarray] = lambda r0, r1: _convert(  # noqa: E731
             src.read(r0, r1), stored
@@ -458,16 +460,20 @@ def write_tiled(
                 below = _RawLevel(path.parent, levels[k + 1], src.channels, stored)
                 raws.append(below)
                 reducer = _Reducer(level, below)
+            else:
+                reducer = None
             band = None
             # level 0 in the source's own bands (whole tile rows), the levels below by tile
             step = -(-src.rows // tile) * tile if k == 0 and src.rows else tile
             for r0, r1 in _bands(level[0], step):
-                band = reader(r0, r1)
-                sink.write(r0, band)
-                if below is not None:
-                    reducer.feed(r0, band)
+                band = reader(r0, r1)  # while the band before is written (one in flight)
+                if pending is not None:
+                    pending.result()
+                pending = writer.submit(_put, sink, reducer, r0, band)
                 done += r1 - r0
                 show(done, total)
+            pending.result()
+            pending = None
             last_bands.append((level[0] - band.shape[0], band))
             if below is not None:
                 reader = below.read
@@ -479,12 +485,21 @@ def write_tiled(
                 raise FileError(f"level {k} of the new file does not read back intact")
         _replace(tmp, path)
     except BaseException:
+        writer.shutdown(wait=True)  # nothing may still write to the temporary file
         _remove(tmp)
         raise
     finally:
+        writer.shutdown(wait=True)
         for raw in raws:
             raw.drop()
     return path
+
+
+def _put(sink, reducer: _Reducer | None, r0: int, band: np.ndarray) -> None:
+    """Write a band and feed it to the next level (in the writer thread, in band order)."""
+    sink.write(r0, band)
+    if reducer is not None:
+        reducer.feed(r0, band)
 
 
 def _sync(path: Path) -> None:
