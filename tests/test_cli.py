@@ -24,9 +24,13 @@ def test_render_writes_the_field_a_file_defines(tmp_path, capsys):
     assert cli.main(["render", str(script), "-o", str(out), "--size", "96x64"]) == 0
     img = read_image(out, dtype=np.float32)
     assert img.shape == (64, 96)
-    want = tl.marble(seed=3).render((64, 96))
+    # a non-square size keeps cells square: the region grows on the long axis
+    want = tl.marble(seed=3).render((64, 96), region=(0, 0, 1.5, 1))
     assert np.abs(img - want).max() <= 0.5 / 255 + 1e-6
     assert "wrote" in capsys.readouterr().out
+    assert cli.main(["render", str(script), "-o", str(out), "--size", "64x96", "--stretch"]) == 0
+    want = tl.marble(seed=3).render((96, 64))  # the unit square, stretched
+    assert np.abs(read_image(out, dtype=np.float32) - want).max() <= 0.5 / 255 + 1e-6
 
 
 def test_render_16_bit_region_and_errors(tmp_path, capsys):
@@ -66,7 +70,8 @@ def test_render_tiled_pyramid(tmp_path, capsys):
     args = ["render", str(script), "-o", str(out), "--size", "300x200", "--tiled"]
     assert cli.main([*args, "--pyramid", "--tile", "64"]) == 0
     assert "MIP levels" in capsys.readouterr().out
-    want = tl.mipmaps(tl.fbm(tl.perlin(scale=6, seed=2)).render((200, 300)))
+    field = tl.fbm(tl.perlin(scale=6, seed=2))
+    want = tl.mipmaps(field.render((200, 300), region=(0, 0, 1.5, 1)))  # square cells
     inp = oiio.ImageInput.open(str(out))
     for k, level in enumerate(want):
         assert inp.seek_subimage(0, k) and inp.spec().tile_width == 64
@@ -110,5 +115,85 @@ def test_gallery_renders_every_panel_and_an_index(tmp_path, capsys):
         assert title in index
     assert " ms" in index
     out = capsys.readouterr().out
-    assert "[18/18]" in out
+    assert "[18/18]" not in out and "wrote 18 panels" in out  # piped: the result line only
     assert not list(tmp_path.glob(".*tmp"))
+
+
+# --------------------------------------------------------------------------- as a user runs it
+
+
+def _texlib(*args, cwd):
+    import subprocess
+    import sys
+
+    return subprocess.run(
+        [sys.executable, "-m", "texlib.cli", *map(str, args)],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+    )
+
+
+def test_version_and_help_for_every_option(tmp_path):
+    done = _texlib("--version", cwd=tmp_path)
+    assert done.returncode == 0 and done.stdout.strip() == f"texlib {tl.__version__}"
+    for command in ("render", "gallery"):
+        text = _texlib(command, "--help", cwd=tmp_path).stdout
+        options = cli.build_parser()._subparsers._group_actions[0].choices[command]._actions
+        for action in options:
+            assert action.help, f"{command} {action.option_strings or action.dest} has no help"
+            for flag in action.option_strings:
+                assert flag in text
+    assert "WIDTHxHEIGHT" in _texlib("render", "--help", cwd=tmp_path).stdout
+
+
+@pytest.mark.parametrize(
+    ("source", "expected"),
+    [
+        ("import texlib as tl\nfield = tl.perlin(\n", "tex.py:2: SyntaxError"),
+        (
+            "import texlib as tl\nx = 1\nfield = tl.perlin(scale=-1)\n",
+            "tex.py:3: InvalidArgumentError",
+        ),
+        ("field = 3.0\n", "`field` must be a texlib Field, got float"),
+        ("import texlib as tl\nnoise = tl.perlin()\n", "variable named `field`"),
+    ],
+)
+def test_errors_in_a_field_file_point_at_its_own_line(tmp_path, source, expected):
+    (tmp_path / "tex.py").write_text(source)
+    done = _texlib("render", "tex.py", "-o", "out.png", cwd=tmp_path)
+    assert done.returncode == 1
+    assert expected in done.stderr
+    assert "Traceback" not in done.stderr and "texlib/" not in done.stderr
+    assert not (tmp_path / "out.png").exists()
+    if "SyntaxError" in expected:
+        full = _texlib("render", "tex.py", "-o", "out.png", "--traceback", cwd=tmp_path)
+        assert "Traceback" in full.stderr
+
+
+def test_missing_files_and_bad_outputs_are_one_line_errors(tmp_path):
+    (tmp_path / "tex.py").write_text("import texlib as tl\nfield = tl.perlin()\n")
+    (tmp_path / "folder").mkdir()
+    (tmp_path / "taken.png").mkdir()
+    cases = [
+        (("render", "nope.py", "-o", "out.png"), "nope.py: no such file"),
+        (("render", "folder", "-o", "out.png"), "folder: is a directory"),
+        (("render", "tex.py", "-o", "missing/out.png", "--size", "8x8"), "missing"),
+        (("render", "tex.py", "-o", "taken.png", "--size", "8x8"), "taken.png"),
+    ]
+    for args, expected in cases:
+        done = _texlib(*args, cwd=tmp_path)
+        assert done.returncode == 1, args
+        lines = done.stderr.strip().splitlines()
+        assert len(lines) == 1 and expected in lines[0], done.stderr
+        assert ".tmp" not in done.stderr  # never the hidden temporary name
+
+
+def test_piped_runs_print_the_result_only_and_quiet_nothing(tmp_path):
+    (tmp_path / "tex.py").write_text("import texlib as tl\nfield = tl.value_noise(seed=81)\n")
+    done = _texlib("render", "tex.py", "-o", "a.png", "--size", "16x8", cwd=tmp_path)
+    assert done.returncode == 0
+    assert done.stdout.startswith("wrote a.png") and "compiling" not in done.stdout
+    quiet = _texlib("render", "tex.py", "-o", "b.png", "--size", "16x8", "-q", cwd=tmp_path)
+    assert quiet.returncode == 0 and quiet.stdout == "" and (tmp_path / "b.png").exists()

@@ -465,3 +465,28 @@ def test_fused_rows_give_the_bits_of_single_rows(monkeypatch):
         assert_array_equal(f.render(shape, region=region), image, err_msg=f.describe())
         assert_array_equal(f.sample(X, Y), samples, err_msg=f.describe())
     codegen._generated.clear()
+
+
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16])
+def test_integer_renders_are_scaled_rounded_half_even_and_clamped(dtype):
+    x, _ = tl.coords()
+    field = tl.stack(1.4 * x - 0.2, tl.perlin(scale=4, seed=2) * 0.5 + 0.5, tl.sqrt(x - 0.5))
+    floats = field.render((33, 47))
+    got = field.render((33, 47), dtype=dtype)
+    top = np.iinfo(dtype).max
+    want = np.clip(np.rint(np.nan_to_num(floats.astype(np.float64)) * top), 0, top)
+    assert got.dtype == dtype
+    assert_array_equal(got, want.astype(dtype))
+    assert (got[..., 2][np.isnan(floats[..., 2])] == 0).all()  # NaN (sqrt < 0) gives 0
+    out = np.empty((33, 47, 3), dtype)
+    assert field.render((33, 47), dtype=dtype, out=out) is out
+    assert_array_equal(out, got)
+    halo = field.render((33, 47), dtype=dtype, halo=2)
+    assert_array_equal(halo[2:-2, 2:-2], got)
+
+
+def test_star_import_shadows_no_builtin():
+    import builtins
+
+    assert not [name for name in tl.__all__ if hasattr(builtins, name)]
+    assert callable(tl.abs)  # still an attribute

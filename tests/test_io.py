@@ -314,7 +314,20 @@ def test_read_unreadable_file(tmp_path):
     assert not isinstance(info.value, FileNotFoundError)
 
 
-@pytest.mark.parametrize("dtype", [np.float64, np.uint8, "nonsense"])
+def test_read_as_float64_scales_integers_like_skimage(tmp_path):
+    from skimage.util import img_as_float64
+
+    for dtype in (np.uint8, np.uint16):
+        a = _uints(dtype, 3, seed=4)
+        back = tio.read_image(tio.write_image(tmp_path / "a.tif", a), dtype=np.float64)
+        assert back.dtype == np.float64
+        np.testing.assert_allclose(back, img_as_float64(a), rtol=0, atol=1e-15)
+    f = _unit_floats(2)
+    back = tio.read_image(tio.write_image(tmp_path / "f.exr", f), dtype=np.float64)
+    np.testing.assert_array_equal(back, f.astype(np.float64))
+
+
+@pytest.mark.parametrize("dtype", [np.float16, np.uint8, "nonsense"])
 def test_read_bad_dtype(tmp_path, dtype):
     path = tio.write_image(tmp_path / "a.png", np.zeros(SHAPE, np.uint8))
     with pytest.raises(ValueError, match="dtype"):
@@ -392,8 +405,10 @@ def test_failed_replace_keeps_old_file(tmp_path, monkeypatch):
         raise PermissionError("simulated rename failure")
 
     monkeypatch.setattr(tio.os, "replace", broken_replace)
-    with pytest.raises(PermissionError):
+    with pytest.raises(tl.FileError) as caught:
         tio.write_image(target, np.zeros(SHAPE, np.uint8))
+    assert caught.value.filename == str(target)  # the user's path, not the temporary
+    assert isinstance(caught.value.__cause__, PermissionError)
     monkeypatch.undo()
     assert target.read_bytes() == b"old bytes"
     assert _only(tmp_path) == ["a.png"]

@@ -40,7 +40,7 @@ from .generators import (
 )
 from .graph import (
     Field,
-    abs,
+    abs,  # noqa: F401 (tl.abs, kept out of __all__: a star import must not shadow abs)
     clamp,
     coords,
     cos,
@@ -88,7 +88,6 @@ __all__ = [
     "KernelBuildError",
     "MissingFileError",
     "TexlibError",
-    "abs",
     "bands",
     "box",
     "clamp",

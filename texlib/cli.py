@@ -8,6 +8,8 @@ import sys
 import time
 from pathlib import Path
 
+from .errors import InvalidArgumentError
+
 __all__ = ["main"]
 
 
@@ -67,28 +69,50 @@ def cmd_info(_args):
     return 0
 
 
+def _reporter(args):
+    """Progress lines for a long command: printed on a terminal, silent when piped or with
+    ``--quiet`` (the result line is printed either way, unless ``--quiet``)."""
+    if args.quiet or not sys.stdout.isatty():
+        return None
+    return print
+
+
 def cmd_gallery(args):
     """Render every gallery panel and the index page."""
     from .gallery import build_gallery
 
     start = time.perf_counter()
-    done = build_gallery(args.out, size=args.size)
-    print(
-        f"wrote {len(done)} panels and {Path(args.out) / 'index.html'} "
-        f"in {time.perf_counter() - start:.1f} s"
-    )
+    done = build_gallery(args.out, size=args.size, progress=_reporter(args))
+    if not args.quiet:
+        print(
+            f"wrote {len(done)} panels and {Path(args.out) / 'index.html'} "
+            f"in {time.perf_counter() - start:.1f} s"
+        )
     return 0
+
+
+def _square_cells(size, region, stretch):
+    """The region of a render of ``size = (rows, cols)``: ``region`` if given; else the unit
+    square on the short axis, grown on the long one so cells stay square (``stretch``: the
+    unit square whatever the shape)."""
+    if region is not None or stretch:
+        return region
+    rows, cols = size
+    if cols >= rows:
+        return (0.0, 0.0, cols / rows, 1.0)
+    return (0.0, 0.0, 1.0, rows / cols)
 
 
 def cmd_render(args):
     """Render the field a Python file defines."""
-    from .errors import InvalidArgumentError
-    from .gallery import build_progress, load_field
+    from .gallery import build_progress
     from .graph.precompile import precompile
     from .io import write_image
 
-    field, _ = load_field(args.file)
-    precompile([field], precision=args.precision, jobs=1, progress=build_progress(print))
+    field = _load_user_field(args.file, args.traceback)
+    report = _reporter(args)
+    precompile([field], precision=args.precision, jobs=1, progress=build_progress(report))
+    region = _square_cells(args.size, args.region, args.stretch)
     start = time.perf_counter()
     if args.tiled or args.pyramid:
         from .io import write_tiled
@@ -99,49 +123,119 @@ def cmd_render(args):
             args.output,
             field,
             shape=args.size,
-            region=args.region,
+            region=region,
             tile=args.tile,
             pyramid=args.pyramid,
             precision=args.precision,
+            progress=report is not None,
         )
         seconds = time.perf_counter() - start
         what = "tiled, with MIP levels" if args.pyramid else "tiled"
-        print(f"wrote {args.output} ({args.size[1]}x{args.size[0]} {what}, {seconds:.1f} s)")
+        if not args.quiet:
+            print(f"wrote {args.output} ({args.size[1]}x{args.size[0]} {what}, {seconds:.1f} s)")
         return 0
-    image = field.render(args.size, region=args.region, precision=args.precision)
+    image = field.render(args.size, region=region, precision=args.precision)
     seconds = time.perf_counter() - start
     write_image(args.output, image, bits=args.bits)
-    print(f"wrote {args.output} ({args.size[1]}x{args.size[0]}, {seconds * 1e3:.1f} ms)")
+    if not args.quiet:
+        print(f"wrote {args.output} ({args.size[1]}x{args.size[0]}, {seconds * 1e3:.1f} ms)")
     return 0
+
+
+class UserFileError(Exception):
+    """An error in the user's field file, already worded for the terminal."""
+
+
+def _load_user_field(path, traceback_wanted):
+    """Run the user's Python file and return its ``field``; its own errors are reported at
+    its own line (``--traceback`` lets them through whole)."""
+    import runpy
+    import traceback
+
+    from .graph.field import Field
+
+    source = Path(path)
+    if not source.exists():
+        raise UserFileError(f"{path}: no such file")
+    if source.is_dir():
+        raise UserFileError(f"{path}: is a directory, not a Python file")
+    try:
+        namespace = runpy.run_path(str(source), run_name="__texlib_field__")
+    except SyntaxError as err:
+        if traceback_wanted:
+            raise
+        line = (err.text or "").rstrip()
+        where = f"{path}:{err.lineno}" if err.lineno else str(path)
+        shown = f"\n    {line.strip()}" if line else ""
+        raise UserFileError(f"{where}: SyntaxError: {err.msg}{shown}") from None
+    except Exception as err:
+        if traceback_wanted:
+            raise
+        frames = [f for f in traceback.extract_tb(err.__traceback__) if f.filename == str(source)]
+        where = f"{path}:{frames[-1].lineno}" if frames else str(path)
+        shown = f"\n    {frames[-1].line}" if frames and frames[-1].line else ""
+        raise UserFileError(f"{where}: {type(err).__name__}: {err}{shown}") from None
+    if "field" not in namespace:
+        found = sorted(k for k, v in namespace.items() if isinstance(v, Field))
+        hint = f" (Fields it defines: {', '.join(found)})" if found else ""
+        raise UserFileError(f"{path}: define the texture as a variable named `field`{hint}")
+    field = namespace["field"]
+    if not isinstance(field, Field):
+        raise UserFileError(f"{path}: `field` must be a texlib Field, got {type(field).__name__}")
+    return field
 
 
 def build_parser():
     """The argument parser of the ``texlib`` command."""
+    from . import __version__
+
     parser = argparse.ArgumentParser(
         prog="texlib", description="Procedural textures as fused OpenCL kernels."
     )
+    parser.add_argument("--version", action="version", version=f"texlib {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     info = sub.add_parser("info", help="show the OpenCL device and its capabilities")
     info.set_defaults(run=cmd_info)
     gallery = sub.add_parser("gallery", help="render the gallery panels and index.html")
     gallery.add_argument("--out", default="gallery-out", help="output folder (gallery-out)")
     gallery.add_argument("--size", type=int, default=512, help="panel side in pixels (512)")
+    gallery.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     gallery.set_defaults(run=cmd_gallery)
-    render = sub.add_parser("render", help="render the `field` a Python file defines")
+    render = sub.add_parser(
+        "render",
+        help="render the `field` a Python file defines",
+        description="Render the `field` a Python file defines into an image file. Sizes are "
+        "WIDTHxHEIGHT, as image tools write them; the Python API takes (rows, cols).",
+    )
     render.add_argument("file", help="a Python file that defines `field`")
     render.add_argument(
         "-o", "--output", required=True, help="image file: .png, .tif/.tiff or .exr"
     )
     render.add_argument(
-        "--size", type=_size, default=(1024, 1024), help="WIDTHxHEIGHT in pixels (1024x1024)"
+        "--size",
+        type=_size,
+        default=(1024, 1024),
+        help="WIDTHxHEIGHT in pixels (1024x1024); a non-square size keeps cells square: the "
+        "region is the unit square on the short axis and grows on the long one",
     )
     render.add_argument(
         "--region",
         type=_region,
         default=None,
-        help="x0,y0,x1,y1 in texture coordinates (the unit square)",
+        help="x0,y0,x1,y1 in texture coordinates (default: see --size)",
     )
-    render.add_argument("--precision", choices=("float32", "fast", "float64"), default="float32")
+    render.add_argument(
+        "--stretch",
+        action="store_true",
+        help="map the unit square onto any size (cells stretch with the aspect ratio)",
+    )
+    render.add_argument(
+        "--precision",
+        choices=("float32", "fast", "float64"),
+        default="float32",
+        help="float32 (default; exact rounding, coordinates in double), fast (relaxed math, "
+        "about 1e-6) or float64 (everything in double)",
+    )
     render.add_argument(
         "--bits",
         type=int,
@@ -157,6 +251,12 @@ def build_parser():
         "--pyramid", action="store_true", help="with --tiled: add the MIP levels down to 1x1"
     )
     render.add_argument("--tile", type=int, default=512, help="with --tiled: tile side (512)")
+    render.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
+    render.add_argument(
+        "--traceback",
+        action="store_true",
+        help="show the whole traceback of an error in the field file",
+    )
     render.set_defaults(run=cmd_render)
     return parser
 
@@ -168,7 +268,12 @@ def main(argv=None):
     args = build_parser().parse_args(argv)
     try:
         return args.run(args)
+    except UserFileError as err:
+        print(f"texlib {args.command}: error: {err}", file=sys.stderr)
+        return 1
     except (TexlibError, ValueError, TypeError, OSError) as err:
+        if getattr(args, "traceback", False):
+            raise
         print(f"texlib {args.command}: error: {err}", file=sys.stderr)
         return 1
 

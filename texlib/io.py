@@ -149,12 +149,17 @@ def write_image(
             "directory does not exist (write_image creates no directories)",
             str(path.parent),
         )
+    if path.is_dir():
+        raise FileError(errno.EISDIR, "is a directory, not an image file", str(path))
     tmp = _reserve_temp(path)
     try:
         _write_oiio(path, tmp, data)
         _sync(tmp)
         _verify(path, tmp, data)
-        os.replace(tmp, path)
+        try:
+            os.replace(tmp, path)
+        except OSError as err:  # named by the user's path, not the hidden temporary one
+            raise FileError(err.errno, f"cannot replace it: {err.strerror}", str(path)) from err
         _sync(path.parent)
     except BaseException:
         with contextlib.suppress(OSError):
@@ -170,11 +175,12 @@ def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike = None) -> 
     ----------
     path : str or os.PathLike
         Image file in any format OpenImageIO reads.
-    dtype : numpy.float32, optional
+    dtype : {None, numpy.float32, numpy.float64}, optional
         ``None`` (default) keeps the file's type: uint8 and uint16 are
         returned as is, everything else (half, float, other integer widths,
         normalized to [0, 1] by OpenImageIO) as float32. ``numpy.float32``
-        returns float32 with integer images scaled to [0, 1].
+        or ``numpy.float64`` (as scikit-image's ``img_as_float``) return that
+        type with integer images scaled to [0, 1].
 
     Returns
     -------
@@ -190,7 +196,8 @@ def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike = None) -> 
     texlib.FileError
         (an ``OSError``) If OpenImageIO cannot read the file (with its message).
     texlib.InvalidArgumentError
-        (a ``ValueError``) If ``dtype`` is neither ``None`` nor ``numpy.float32``.
+        (a ``ValueError``) If ``dtype`` is not ``None``, ``numpy.float32`` or
+        ``numpy.float64``.
 
     Examples
     --------
@@ -204,11 +211,13 @@ def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike = None) -> 
     """
     if dtype is not None:
         try:
-            ok = np.dtype(dtype) == np.float32
+            wanted = np.dtype(dtype)
         except TypeError:
-            ok = False
-        if not ok:
-            raise InvalidArgumentError(f"dtype must be None or numpy.float32, got {dtype!r}")
+            wanted = None
+        if wanted not in (np.float32, np.float64):
+            raise InvalidArgumentError(
+                f"dtype must be None, numpy.float32 or numpy.float64, got {dtype!r}"
+            )
     path = Path(path)
     if not path.exists():
         raise MissingFileError(errno.ENOENT, "no such image file", str(path))
@@ -227,10 +236,12 @@ def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike = None) -> 
         raise FileError(f"cannot read image {str(path)!r}: {message or 'unknown error'}")
     if pixels.shape[-1] == 1:
         pixels = pixels.reshape(pixels.shape[:-1])
-    if dtype is not None and pixels.dtype != np.float32:
-        scale = np.float32(np.iinfo(pixels.dtype).max)
-        pixels = pixels.astype(np.float32)
+    if dtype is not None and pixels.dtype.kind == "u":
+        scale = wanted.type(np.iinfo(pixels.dtype).max)
+        pixels = pixels.astype(wanted)
         pixels /= scale
+    elif dtype is not None:
+        pixels = pixels.astype(wanted, copy=False)
     return pixels
 
 
@@ -282,6 +293,8 @@ def _reserve_temp(path: Path) -> Path:
             os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
         except FileExistsError:
             continue
+        except OSError as err:  # named by the user's path, not the hidden temporary one
+            raise FileError(err.errno, f"cannot write here: {err.strerror}", str(path)) from err
         return tmp
     raise FileError(errno.EEXIST, "no free temporary file name", str(path))
 
@@ -341,8 +354,9 @@ def _write_oiio(final: Path, tmp: Path, data: np.ndarray) -> None:
     out = oiio.ImageOutput.create(str(final))
     if out is None:
         raise FileError(f"OpenImageIO has no writer for {str(final)!r}: {oiio.geterror()}")
-    if not out.open(str(tmp), spec):
-        raise FileError(f"OpenImageIO could not open {str(tmp)!r}: {out.geterror()}")
+    if not out.open(str(tmp), spec):  # the user's name in the message, not the temporary
+        message = out.geterror().replace(str(tmp), str(final))
+        raise FileError(f"OpenImageIO could not write {str(final)!r}: {message}")
     ok = False
     try:
         ok = bool(out.write_image(data))

@@ -213,8 +213,10 @@ class Field:
             ``(rows + 2 halo, cols + 2 halo)``, the region grown by ``halo`` pixels on the
             same pixel grid (pixel ``(halo, halo)`` is pixel ``(0, 0)`` of the plain render,
             with the same bits). For neighbourhood operations (filters, normals, tiles).
-        dtype : {numpy.float32, numpy.float64}
-            Output type (float64 needs a device with fp64).
+        dtype : {numpy.float32, numpy.float64, numpy.uint8, numpy.uint16}
+            Output type (float64 needs a device with fp64). uint8 and uint16 take values in
+            [0, 1]: scaled by 255 or 65535, rounded half to even and clamped (NaN gives 0),
+            ready for an 8- or 16-bit image file.
         ctx : pyopencl.Context or pyopencl.CommandQueue, optional
             Device to run on; default texlib's default device (PoCL).
         precision : {"float32", "fast", "float64"}

@@ -66,6 +66,30 @@ def _grown(grid: AxisGrid, halo: int) -> AxisGrid:
     return dataclasses.replace(grid, offset=grid.offset - halo)
 
 
+def _integer_dtype(dtype: object) -> np.dtype | None:
+    """``dtype`` as uint8 or uint16 when it is one of them, else None."""
+    try:
+        found = np.dtype(dtype)  # type: ignore[call-overload]
+    except TypeError:
+        return None
+    return found if found in (np.uint8, np.uint16) else None
+
+
+def _to_integer(values: np.ndarray, dtype: np.dtype, out: np.ndarray | None) -> np.ndarray:
+    """Values in [0, 1] to ``dtype``: scaled by its maximum, rounded half to even, clamped;
+    NaN becomes 0."""
+    top = float(np.iinfo(dtype).max)
+    scaled = np.nan_to_num(values.astype(np.float64), nan=0.0) * top
+    np.rint(scaled, out=scaled)
+    np.clip(scaled, 0.0, top, out=scaled)
+    if out is None:
+        return scaled.astype(dtype)
+    if out.shape != scaled.shape:
+        raise InvalidArgumentError(f"out must have shape {scaled.shape}, got {out.shape}")
+    out[...] = scaled
+    return out
+
+
 def _check_out(out: np.ndarray, shape: tuple[int, ...], dtype: np.dtype) -> np.ndarray:
     if not (
         isinstance(out, np.ndarray)
@@ -94,6 +118,15 @@ def render(
     out: np.ndarray | None = None,
 ) -> np.ndarray:
     """Render ``field``; see :meth:`texlib.Field.render`."""
+    integer = _integer_dtype(dtype)
+    if integer is not None:  # rendered in float, then scaled, rounded and clamped
+        if out is not None:
+            _check_out(out, out.shape, integer)
+        work = np.float64 if precision == "float64" else np.float32
+        values = render(
+            field, shape, region=region, halo=halo, dtype=work, ctx=ctx, precision=precision
+        )
+        return _to_integer(values, integer, out)
     rows, cols = check_shape("shape", shape, max_side=MAX_SIDE)
     halo = check_int("halo", halo, low=0, high=MAX_SIDE)
     x0, y0, x1, y1 = check_region(region)
