@@ -6,14 +6,19 @@ import argparse
 import os
 import sys
 import time
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 from .errors import InvalidArgumentError
+
+if TYPE_CHECKING:
+    from .graph.field import Field
 
 __all__ = ["main"]
 
 
-def _size(text):
+def _size(text: str) -> tuple[int, int]:
     try:
         cols, rows = (int(v) for v in text.lower().split("x"))
     except ValueError:
@@ -23,7 +28,7 @@ def _size(text):
     return rows, cols
 
 
-def _region(text):
+def _region(text: str) -> tuple[float, ...]:
     try:
         values = tuple(float(v) for v in text.split(","))
     except ValueError:
@@ -33,14 +38,14 @@ def _region(text):
     return values
 
 
-def _pocl_cache_dir():
+def _pocl_cache_dir() -> str:
     if os.environ.get("POCL_CACHE_DIR"):
         return os.environ["POCL_CACHE_DIR"]
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
     return os.path.join(base, "pocl", "kcache")
 
 
-def cmd_info(_args):
+def cmd_info(_args: argparse.Namespace) -> int:
     """Print the device texlib uses and what it can do."""
     from ._runtime.context import runtime
     from ._runtime.device import list_devices
@@ -69,7 +74,7 @@ def cmd_info(_args):
     return 0
 
 
-def _reporter(args):
+def _reporter(args: argparse.Namespace) -> Callable[[str], None] | None:
     """Progress lines for a long command: printed on a terminal, silent when piped or with
     ``--quiet`` (the result line is printed either way, unless ``--quiet``)."""
     if args.quiet or not sys.stdout.isatty():
@@ -77,7 +82,7 @@ def _reporter(args):
     return print
 
 
-def cmd_gallery(args):
+def cmd_gallery(args: argparse.Namespace) -> int:
     """Render every gallery panel and the index page."""
     from .gallery import build_gallery
 
@@ -91,7 +96,9 @@ def cmd_gallery(args):
     return 0
 
 
-def _square_cells(size, region, stretch):
+def _square_cells(
+    size: tuple[int, int], region: tuple[float, float, float, float] | None, stretch: bool
+) -> tuple[float, float, float, float] | None:
     """The region of a render of ``size = (rows, cols)``: ``region`` if given; else the unit
     square on the short axis, grown on the long one so cells stay square (``stretch``: the
     unit square whatever the shape)."""
@@ -103,7 +110,7 @@ def _square_cells(size, region, stretch):
     return (0.0, 0.0, 1.0, rows / cols)
 
 
-def cmd_render(args):
+def cmd_render(args: argparse.Namespace) -> int:
     """Render the field a Python file defines."""
     from .gallery import build_progress
     from .graph.precompile import precompile
@@ -146,7 +153,7 @@ class UserFileError(Exception):
     """An error in the user's field file, already worded for the terminal."""
 
 
-def _load_user_field(path, traceback_wanted):
+def _load_user_field(path: str, traceback_wanted: bool) -> Field:
     """Run the user's Python file and return its ``field``; its own errors are reported at
     its own line (``--traceback`` lets them through whole)."""
     import runpy
@@ -185,7 +192,7 @@ def _load_user_field(path, traceback_wanted):
     return field
 
 
-def build_parser():
+def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``texlib`` command."""
     from . import __version__
 
@@ -261,13 +268,14 @@ def build_parser():
     return parser
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``texlib`` command; returns the exit status."""
     from .errors import TexlibError
 
     args = build_parser().parse_args(argv)
     try:
-        return args.run(args)
+        # run: the cmd_* function the subcommand's set_defaults stored (each returns an int)
+        return cast(int, args.run(args))
     except UserFileError as err:
         print(f"texlib {args.command}: error: {err}", file=sys.stderr)
         return 1

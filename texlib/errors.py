@@ -23,6 +23,8 @@ GraphError              (TexlibError only)    a field node that breaks the node 
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 
 class TexlibError(Exception):
     """Base class of texlib's own errors."""
@@ -100,7 +102,14 @@ class KernelBuildError(TexlibError):
         Where the full, include-inlined source was saved for inspection.
     """
 
-    def __init__(self, origin, options, device, log, source_path=None):
+    def __init__(
+        self,
+        origin: str,
+        options: Iterable[str],
+        device: str,
+        log: str,
+        source_path: str | None = None,
+    ) -> None:
         self.origin = origin
         self.options = tuple(options)
         self.device = device

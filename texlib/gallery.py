@@ -12,14 +12,19 @@ import html
 import os
 import runpy
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from importlib.resources import files
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .errors import InvalidArgumentError, MissingFileError
 from .graph.field import Field
 from .graph.precompile import precompile
 from .io import write_image
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = ["Panel", "build_gallery", "gallery_dir", "load_field", "panels"]
 
@@ -34,7 +39,7 @@ def gallery_dir() -> Path:
     raise MissingFileError(f"gallery scripts not found in {repo} or {installed}")
 
 
-def load_field(path) -> tuple[Field, str]:
+def load_field(path: str | os.PathLike[str]) -> tuple[Field, str]:
     """Run the script at ``path`` and return ``(field, docstring)``.
 
     Raises
@@ -63,7 +68,9 @@ class Panel:
     seconds: float
 
 
-def build_progress(report):
+def build_progress(
+    report: Callable[[str], None] | None,
+) -> Callable[[int, int], None] | None:
     """A ``progress(done, total)`` for :func:`texlib.precompile` that reports through
     ``report`` (a function of one line of text, or None): "compiling N kernels" first, then
     every kernel done."""
@@ -71,7 +78,7 @@ def build_progress(report):
         return None
     start = time.perf_counter()
 
-    def progress(done, total):
+    def progress(done: int, total: int) -> None:
         if done == 1:
             report(f"compiling {total} kernel{'s' if total > 1 else ''}")
         report(f"  {done}/{total} compiled ({time.perf_counter() - start:.1f} s)")
@@ -79,12 +86,18 @@ def build_progress(report):
     return progress
 
 
-def panels():
+def panels() -> list[Path]:
     """Return the panel scripts in display order."""
     return sorted(gallery_dir().glob("[0-9]*.py"))
 
 
-def build_gallery(out_dir, *, size=512, progress=print, jobs=None):
+def build_gallery(
+    out_dir: str | os.PathLike[str],
+    *,
+    size: int = 512,
+    progress: Callable[[str], None] | None = print,
+    jobs: int | None = None,
+) -> list[Panel]:
     """Render every panel to ``out_dir/<name>.png`` and write ``out_dir/index.html``.
 
     Parameters
@@ -133,7 +146,9 @@ def build_gallery(out_dir, *, size=512, progress=print, jobs=None):
     return done
 
 
-def _contact_sheet(images, columns=4, side=160, gap=4):
+def _contact_sheet(
+    images: Sequence[Path], columns: int = 4, side: int = 160, gap: int = 4
+) -> np.ndarray:
     """Tile the panels (downsampled by area averaging) into one grey image."""
     import numpy as np
 
@@ -153,7 +168,7 @@ def _contact_sheet(images, columns=4, side=160, gap=4):
     return sheet
 
 
-def _index_html(done, size):
+def _index_html(done: Sequence[Panel], size: int) -> str:
     cards = "\n".join(
         f"""  <figure>
     <img src="{html.escape(p.image)}" width="256" height="256" alt="{html.escape(p.title)}">
@@ -175,7 +190,7 @@ one fused OpenCL kernel; times are one {size}x{size} render after the kernel was
 """
 
 
-def _write_text(path: Path, text: str):
+def _write_text(path: Path, text: str) -> None:
     """Write ``text`` to ``path`` atomically (temp file in the same folder, then replace)."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:

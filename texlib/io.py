@@ -35,6 +35,7 @@ import errno
 import os
 import secrets
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -168,7 +169,7 @@ def write_image(
     return path
 
 
-def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike = None) -> np.ndarray:
+def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike | None = None) -> np.ndarray:
     """Read an image file (the first subimage) with OpenImageIO.
 
     Parameters
@@ -237,7 +238,8 @@ def read_image(path: str | os.PathLike[str], *, dtype: npt.DTypeLike = None) -> 
     if pixels.shape[-1] == 1:
         pixels = pixels.reshape(pixels.shape[:-1])
     if dtype is not None and pixels.dtype.kind == "u":
-        scale = wanted.type(np.iinfo(pixels.dtype).max)
+        # wanted was checked above: a float dtype whenever dtype is not None
+        scale = cast("np.dtype", wanted).type(np.iinfo(pixels.dtype).max)
         pixels = pixels.astype(wanted)
         pixels /= scale
     elif dtype is not None:
@@ -269,7 +271,7 @@ def _convert(image: np.ndarray, target: type[np.generic]) -> np.ndarray:
             image = image / float(np.iinfo(image.dtype).max)  # float64, exact enough
         with np.errstate(over="ignore"):  # e.g. 1e6 -> inf in half: stored unchanged
             return image.astype(target, copy=False)
-    top = np.iinfo(target).max
+    top = np.iinfo(cast("type[np.integer]", target)).max  # an integer type: floats returned above
     if image.dtype.kind == "f":
         if np.isnan(image).any():
             raise InvalidArgumentError("image contains NaN, which an integer format cannot store")
@@ -280,8 +282,10 @@ def _convert(image: np.ndarray, target: type[np.generic]) -> np.ndarray:
     if image.dtype.itemsize == np.dtype(target).itemsize:
         return image.astype(target, copy=False)  # copies only to fix a foreign byte order
     if target is np.uint16:  # 8 -> 16 bits
-        return image.astype(np.uint16) * np.uint16(257)
-    return ((image.astype(np.uint32) + 128) // 257).astype(np.uint8)  # 16 -> 8 bits
+        widened: np.ndarray = image.astype(np.uint16) * np.uint16(257)  # operators give Any
+        return widened
+    rounded: np.ndarray = (image.astype(np.uint32) + 128) // 257  # NumPy's operators give Any
+    return rounded.astype(np.uint8)  # 16 -> 8 bits
 
 
 def _reserve_temp(path: Path) -> Path:
@@ -367,7 +371,7 @@ def _write_oiio(final: Path, tmp: Path, data: np.ndarray) -> None:
         raise FileError(f"OpenImageIO could not write {str(final)!r}: {message or 'unknown error'}")
 
 
-def write_tiled(path, source, **options):
+def write_tiled(path: str | os.PathLike[str], source: Any, **options: Any) -> Path:
     """Write a field, Dask array or array as a tiled (optionally MIP-mapped) file, streamed
     in bands with bounded memory: :func:`texlib.tiles.writers.write_tiled` (its docstring
     lists the options; ``.exr``, ``.tif`` and ``.zarr``)."""

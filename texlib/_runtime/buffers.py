@@ -9,7 +9,7 @@ copy back elsewhere.
 from __future__ import annotations
 
 from types import TracebackType
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 import pyopencl as cl
@@ -90,7 +90,7 @@ class OutputBuffer:
         exc_type: type[BaseException] | None,
         exc: BaseException | None,
         tb: TracebackType | None,
-    ) -> bool:
+    ) -> Literal[False]:
         if exc_type is None:
             if self.zero_copy:
                 mapped, _ = cl.enqueue_map_buffer(

@@ -19,6 +19,7 @@ import threading
 import weakref
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import TypeAlias
 
 import numpy as np
 import pyopencl as cl
@@ -29,7 +30,7 @@ from .launch import Kernel
 from .memory import check_memory
 from .programs import build_program, load_source
 
-__all__ = ["ContextCache", "Runtime", "clear_caches", "on_clear_caches", "runtime"]
+__all__ = ["ContextArg", "ContextCache", "Runtime", "clear_caches", "on_clear_caches", "runtime"]
 
 # bytes of one scratch buffer kept per name and context; larger ones are not kept
 _SCRATCH_KEEP = 256 << 20
@@ -164,6 +165,11 @@ class Runtime:
         return self.cache.program(source, options, origin=origin, scalar_types=scalar_types)
 
 
+#: What an operation's ``ctx`` argument may be: a context, a queue, None (the default device),
+#: or, within texlib, the Runtime of the operation already running
+ContextArg: TypeAlias = cl.Context | cl.CommandQueue | Runtime | None
+
+
 def scalar_types(*, real_double: bool, coord_double: bool) -> dict[str, type]:
     """The NumPy types of the typedef'd scalars of ``kernels/common/types.cl``."""
     return {
@@ -186,7 +192,7 @@ def _cache_of(context: cl.Context) -> ContextCache:
     return cache
 
 
-def runtime(ctx: cl.Context | cl.CommandQueue | Runtime | None = None) -> Runtime:
+def runtime(ctx: ContextArg = None) -> Runtime:
     """The :class:`Runtime` for a user's ``ctx`` argument.
 
     Parameters

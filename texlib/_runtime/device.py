@@ -19,6 +19,7 @@ import os
 import threading
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import Any, cast
 
 import pyopencl as cl
 
@@ -82,8 +83,8 @@ class DeviceFacts:
     vector_width_double: int
     host_unified_memory: bool
     correctly_rounded_divide_sqrt: bool
-    grid_local_size: tuple[int, ...] | None
-    points_local_size: tuple[int, ...] | None
+    grid_local_size: tuple[int, int] | None
+    points_local_size: tuple[int] | None
     grid_rows: int
     max_alloc_bytes: int
     global_mem_bytes: int
@@ -91,7 +92,7 @@ class DeviceFacts:
 
 def list_devices() -> list[tuple[int, int, str, str]]:
     """Return ``[(platform_index, device_index, platform_name, device_name), ...]``."""
-    found = []
+    found: list[tuple[int, int, str, str]] = []
     try:
         platforms = cl.get_platforms()
     except cl.Error:
@@ -200,7 +201,7 @@ def _width(preferred: int) -> int:
 
 # -- simulated profiles -------------------------------------------------------------------------
 
-_simulated: contextvars.ContextVar[dict | None] = contextvars.ContextVar(
+_simulated: contextvars.ContextVar[dict[str, object] | None] = contextvars.ContextVar(
     "texlib_simulated_device", default=None
 )
 
@@ -243,4 +244,5 @@ def simulate_device(**changes: object) -> Iterator[None]:
 def apply_simulation(facts: DeviceFacts) -> DeviceFacts:
     """``facts`` with the changes of the enclosing :func:`simulate_device` blocks."""
     changes = _simulated.get()
-    return dataclasses.replace(facts, **changes) if changes else facts
+    # simulate_device checked the names; the values are the caller's, of each field's type
+    return dataclasses.replace(facts, **cast("dict[str, Any]", changes)) if changes else facts

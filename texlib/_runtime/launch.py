@@ -16,13 +16,23 @@ from __future__ import annotations
 import threading
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, TypeAlias, cast
 
 import numpy as np
 import pyopencl as cl
 
 from ..errors import ArgumentTypeError, InvalidArgumentError, TexlibError
 
-__all__ = ["Kernel", "Param"]
+if TYPE_CHECKING:
+    from pyopencl.typing import KernelArg
+
+__all__ = ["Kernel", "LaunchArgs", "Param"]
+
+#: Keyword arguments of :meth:`Kernel.launch` collected in a dict, by parameter name: buffers,
+#: ``LocalMemory`` and numbers, which :meth:`Kernel.bind` checks at the launch. The values are
+#: ``Any`` so that the dict can be passed as ``**args``: typed ``object``, mypy would have to
+#: assume that it might fill ``launch``'s own ``local_size`` and ``wait`` (it never does).
+LaunchArgs: TypeAlias = dict[str, Any]
 
 _SCALARS = {
     "char": np.int8,
@@ -51,9 +61,10 @@ class Param:
 def _params(kernel: cl.Kernel, scalar_types: Mapping[str, type]) -> tuple[Param, ...]:
     params = []
     info = cl.kernel_arg_info
-    for i in range(kernel.get_info(cl.kernel_info.NUM_ARGS)):
-        name = kernel.get_arg_info(i, info.NAME)
-        type_name = kernel.get_arg_info(i, info.TYPE_NAME).strip()
+    # pyopencl types the info queries as object: NUM_ARGS is an int, the others str
+    for i in range(cast(int, kernel.get_info(cl.kernel_info.NUM_ARGS))):
+        name = cast(str, kernel.get_arg_info(i, info.NAME))
+        type_name = cast(str, kernel.get_arg_info(i, info.TYPE_NAME)).strip()
         if type_name.endswith("*"):
             local = kernel.get_arg_info(i, info.ADDRESS_QUALIFIER) == _ADDRESS.LOCAL
             params.append(Param(name, "local" if local else "buffer"))
@@ -132,7 +143,8 @@ class Kernel:
             else:
                 try:
                     with np.errstate(over="raise"):
-                        value = p.dtype.type(value)
+                        # _params gives every scalar Param its dtype
+                        value = cast("np.dtype", p.dtype).type(value)
                 except (OverflowError, TypeError, ValueError, FloatingPointError) as err:
                     raise InvalidArgumentError(
                         f"kernel {self.name}: {p.name}={value!r} is not a {p.dtype}: {err}"
@@ -161,7 +173,8 @@ class Kernel:
             )
         global_size = tuple(int(g) for g in global_size)
         with self._lock:
-            event = self._kernel(queue, global_size, local_size, *values)
+            # bind() checked each value; pyopencl's KernelArg omits LocalMemory
+            event = self._kernel(queue, global_size, local_size, *cast("list[KernelArg]", values))
         if wait:
             event.wait()
         return event

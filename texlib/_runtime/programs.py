@@ -108,7 +108,7 @@ def build_count() -> int:
 
 def build_program(
     context: cl.Context, source: str, options: Sequence[str] = (), *, origin: str = "<generated>"
-) -> list[cl.Kernel]:
+) -> Sequence[cl.Kernel]:
     """Build ``source`` for ``context`` and return its kernels.
 
     The ``pyopencl.Program`` is dropped: it references its Python context, which a cache of
@@ -128,7 +128,10 @@ def build_program(
     except cl.Error as err:
         device = context.devices[0]
         try:
-            log = program.get_build_info(device, cl.program_build_info.LOG)
+            # pyopencl leaves Program.get_build_info unannotated; the LOG query is a str
+            log: str = program.get_build_info(  # type: ignore[no-untyped-call]
+                device, cl.program_build_info.LOG
+            )
         except cl.Error:
             log = ""
         digest = hashlib.sha1(source.encode()).hexdigest()[:12]

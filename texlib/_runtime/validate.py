@@ -5,15 +5,30 @@ from __future__ import annotations
 import math
 import numbers
 import operator
+from collections.abc import Collection, Iterable
+from typing import TYPE_CHECKING, SupportsIndex, TypeGuard, TypeVar, cast
 
 import numpy as np
 
 from ..errors import ArgumentTypeError, InvalidArgumentError
 
+if TYPE_CHECKING:
+    import dask.array
+
 __all__ = ["check_choice", "check_int", "check_real", "check_shape"]
 
+_T = TypeVar("_T")
 
-def check_real(name, value, *, low=None, high=None, low_open=False, high_open=False):
+
+def check_real(
+    name: str,
+    value: object,
+    *,
+    low: float | None = None,
+    high: float | None = None,
+    low_open: bool = False,
+    high_open: bool = False,
+) -> float:
     """Return ``value`` as a finite Python float inside the given bounds, else raise.
 
     Raises
@@ -41,12 +56,13 @@ def check_real(name, value, *, low=None, high=None, low_open=False, high_open=Fa
     return value
 
 
-def check_int(name, value, *, low=None, high=None):
+def check_int(name: str, value: object, *, low: int | None = None, high: int | None = None) -> int:
     """Return ``value`` as a Python int in ``[low, high]``, else raise TypeError/ValueError."""
     if isinstance(value, bool):
         raise ArgumentTypeError(f"{name} must be an integer, got bool {value!r}")
     try:
-        value = operator.index(value)
+        # operator.index raises the TypeError for anything that is no SupportsIndex
+        value = operator.index(cast("SupportsIndex", value))
     except TypeError:
         raise ArgumentTypeError(
             f"{name} must be an integer, got {type(value).__name__} {value!r}"
@@ -59,7 +75,7 @@ def check_int(name, value, *, low=None, high=None):
     return value
 
 
-def check_choice(name, value, choices):
+def check_choice(name: str, value: _T, choices: Collection[object]) -> _T:
     """Return ``value`` if it is one of ``choices``, else raise ValueError listing them."""
     try:
         hash(value)  # an array or a list is no choice (and `in` would compare it element-wise)
@@ -72,7 +88,7 @@ def check_choice(name, value, choices):
     return value
 
 
-def check_shape(name, shape, *, max_side=1 << 16):
+def check_shape(name: str, shape: object, *, max_side: int = 1 << 16) -> tuple[int, int]:
     """Return ``(rows, cols)`` as Python ints, each in ``[1, max_side]``.
 
     Raises
@@ -83,7 +99,8 @@ def check_shape(name, shape, *, max_side=1 << 16):
         If a side is zero, negative or larger than ``max_side``.
     """
     try:
-        rows, cols = shape
+        # unpacking raises the TypeError or ValueError handled below
+        rows, cols = cast("Iterable[object]", shape)
     except (TypeError, ValueError):
         raise ArgumentTypeError(f"{name} must be a pair (rows, cols), got {shape!r}") from None
     rows = check_int(f"{name}[0] (rows)", rows, low=1, high=max_side)
@@ -91,7 +108,7 @@ def check_shape(name, shape, *, max_side=1 << 16):
     return rows, cols
 
 
-def check_coordinates(names, *values):
+def check_coordinates(names: str, *values: object) -> tuple[np.ndarray, ...]:
     """Real coordinate arrays ``values`` (array_like) as broadcast float64 arrays; ``names``
     names them together (``"x, y"``) in the errors."""
     arrays = []
@@ -113,6 +130,6 @@ def check_coordinates(names, *values):
         ) from None
 
 
-def is_dask_array(value: object) -> bool:
+def is_dask_array(value: object) -> TypeGuard[dask.array.Array]:
     """Whether ``value`` is a ``dask.array.Array`` (without importing Dask)."""
     return type(value).__module__.startswith("dask.") and hasattr(value, "map_overlap")

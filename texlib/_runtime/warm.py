@@ -17,13 +17,17 @@ import sys
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, cast
 
 import pyopencl as cl
 
 from ..errors import InvalidArgumentError
 from .context import Runtime
-from .launch import Kernel
+from .launch import Kernel, LaunchArgs
 from .programs import build_program
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = ["ProgramSpec", "build_programs", "device_index"]
 
@@ -51,16 +55,17 @@ def device_index(device: cl.Device) -> tuple[int, int]:
     raise InvalidArgumentError(f"device {device.name!r} is not among the platforms' devices")
 
 
-def _dummy(kernel: Kernel, context: cl.Context) -> dict[str, object]:
+def _dummy(kernel: Kernel, context: cl.Context) -> LaunchArgs:
     """Arguments for a launch that does no work: empty sizes, tiny buffers."""
-    args: dict[str, object] = {}
+    args: LaunchArgs = {}
     for p in kernel.params:
         if p.kind == "buffer":
             args[p.name] = cl.Buffer(context, cl.mem_flags.READ_WRITE, 64)
         elif p.kind == "local":
             args[p.name] = cl.LocalMemory(16)
         else:
-            args[p.name] = p.dtype.type(0)
+            # _params gives every scalar Param its dtype
+            args[p.name] = cast("np.dtype", p.dtype).type(0)
     return args
 
 
@@ -84,7 +89,9 @@ def serve() -> None:
         _launch_once(queue, {k.function_name: Kernel(k, spec.scalar_types) for k in built}, spec)
 
 
-def _start_worker(platform: int, device: int, specs: Sequence[ProgramSpec]) -> subprocess.Popen:
+def _start_worker(
+    platform: int, device: int, specs: Sequence[ProgramSpec]
+) -> subprocess.Popen[bytes]:
     """A worker process of this Python, importing this texlib (a subprocess, not
     multiprocessing: nothing of the caller's ``__main__`` is run again)."""
     root = str(Path(__file__).resolve().parents[2])

@@ -43,7 +43,7 @@ class Fractal(Field):
         avoid = base.row_fusion is RowFusion.AVOID
         self.row_fusion = RowFusion.AVOID if avoid else RowFusion.PREFER
 
-    def key(self) -> tuple:
+    def key(self) -> tuple[object, ...]:
         return ("fractal", self.kind, self.base.key())
 
     def arity(self) -> Arity:
@@ -113,7 +113,8 @@ def first_amplitude(gain: float, octaves: int) -> float:
     changes nothing but the range of the numbers."""
     if gain <= 1.0:
         return 1.0
-    return max(2.0 ** (-(octaves - 1) * math.log2(gain)), _SMALLEST_NORMAL)
+    amplitude: float = 2.0 ** (-(octaves - 1) * math.log2(gain))  # float ** float: Any
+    return max(amplitude, _SMALLEST_NORMAL)
 
 
 def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain: object) -> Field:
@@ -166,7 +167,7 @@ def fbm(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float 
 
     Notes
     -----
-    Octave rules in ``kernels/noise/fractal.cl`` and ``docs/noise_spec.md`` section 7;
+    Octave rules: ``docs/noise_spec.md`` section 7;
     the lecture notes' "Multi-octave Perlin" panel (docs/lectures.md, Noise). Measured max
     error against the float64 reference, 8 octaves of 2D Perlin: 1.9e-7 (near the origin
     and near 1e9).

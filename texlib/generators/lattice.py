@@ -86,7 +86,7 @@ class Generator(Field):
         self.scale, self.seed, self.tileable = scale, seed, tileable
         self.extra = tuple(extra)
 
-    def key(self) -> tuple:
+    def key(self) -> tuple[object, ...]:
         return ("generator", self.function, self.tileable)
 
     def arity(self) -> Arity:

@@ -17,7 +17,11 @@ __all__ = ["perlin", "value_noise", "white_noise"]
 
 
 def perlin(
-    *, scale: float = 1.0, seed: int = 0, tileable: bool = False, at: tuple | None = None
+    *,
+    scale: float = 1.0,
+    seed: int = 0,
+    tileable: bool = False,
+    at: tuple[Field | float, ...] | None = None,
 ) -> Field:
     """Improved Perlin gradient noise (quintic fade), 2D or 3D.
 
@@ -38,7 +42,7 @@ def perlin(
     Field
         1 channel, signed, in [-1, 1]. 2D: the exact maximum is 1 (eight gradients of length
         sqrt(2), all four corners pointing at the cell centre), mean 0, standard deviation
-        0.305. 3D: the raw sum's exact maximum, 1.0363538, is divided out, so |n| <= 1;
+        0.305. 3D: the raw sum's exact maximum, 1.0363538, is divided out, so ``|n| <= 1``;
         standard deviation 0.261. 0 at every lattice point, C2 everywhere.
 
     Raises
@@ -49,14 +53,12 @@ def perlin(
 
     Notes
     -----
-    Kernel ``kernels/noise/gradient.cl``: improved Perlin noise (Perlin 2002, "Improving
-    Noise"), the lecture notes' "10x10 Gradient (Perlin)" panel and the ``noise(5x, 5y)`` of
-    their formula panels (docs/lectures.md, Noise and Formula panels); definition
-    ``docs/noise_spec.md`` section 4. Measured max error against the float64 reference with
-    ``precision="float32"`` (``tests/reference/measure_errors.py``: 5 seeds, 5 scales, near
-    the origin and at lattice positions near 1e9): 3.0e-7 (2D), 2.1e-7 (3D). The fade's upper
-    half is evaluated from its mirror image, which avoids the polynomial's cancellation near
-    t = 1 (1.6e-6 otherwise).
+    Improved Perlin noise (Perlin 2002, "Improving Noise"), the lecture notes' "10x10
+    Gradient (Perlin)" panel and the ``noise(5x, 5y)`` of their formula panels
+    (docs/lectures.md, Noise and Formula panels); definition ``docs/noise_spec.md`` section
+    4. Measured max error against the float64 reference with ``precision="float32"`` (5
+    seeds, 5 scales, near the origin and at lattice positions near 1e9): 3.0e-7 (2D),
+    2.1e-7 (3D).
 
     Examples
     --------
@@ -76,7 +78,7 @@ def value_noise(
     seed: int = 0,
     interp: str = "bilinear",
     tileable: bool = False,
-    at: tuple | None = None,
+    at: tuple[Field | float, ...] | None = None,
 ) -> Field:
     """Value noise: hashed lattice values in [-1, 1) interpolated between cells.
 
@@ -88,7 +90,7 @@ def value_noise(
         ``"bilinear"`` (trilinear in 3D): linear weights, C0, exactly linear along lattice
         lines, output in [-1, 1). ``"bicubic"`` (tricubic in 3D): Catmull-Rom (Keys, a = -0.5)
         convolution over the 4x4 (4x4x4) surrounding lattice values, C1 and interpolating;
-        its overshoot bound is 1.25 per axis (sum of |weights| at t = 0.5), and the sum is
+        its overshoot bound is 1.25 per axis (sum of ``|weights|`` at t = 0.5), and the sum is
         divided by 1.25**2 (1.25**3) so the output lies in [-1, 1].
 
     Returns
@@ -98,7 +100,7 @@ def value_noise(
 
     Notes
     -----
-    Kernel ``kernels/noise/value.cl``; the lecture notes' "10x10 Bilinear" and "10x10 Bicubic"
+    The lecture notes' "10x10 Bilinear" and "10x10 Bicubic"
     panels (docs/lectures.md, Noise; bicubic: Catmull-Rom, Keys 1981 cubic convolution);
     ``docs/noise_spec.md`` section 5. Measured max error against the float64 reference
     (float32 mode, near the origin and near 1e9): 2.1e-7 (bilinear), 2.4e-7 (bicubic),
@@ -117,7 +119,11 @@ def value_noise(
 
 
 def white_noise(
-    *, scale: float = 1.0, seed: int = 0, tileable: bool = False, at: tuple | None = None
+    *,
+    scale: float = 1.0,
+    seed: int = 0,
+    tileable: bool = False,
+    at: tuple[Field | float, ...] | None = None,
 ) -> Field:
     """White ("pure") noise: one uniform value in [0, 1) per lattice cell.
 
@@ -137,7 +143,7 @@ def white_noise(
 
     Notes
     -----
-    Kernel ``kernels/noise/white.cl``; the lecture notes' "Pure noise" panel
+    The lecture notes' "Pure noise" panel
     (docs/lectures.md, Noise); ``docs/noise_spec.md`` section 6.
 
     Examples

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 
@@ -29,7 +30,7 @@ class Texture(Field):
         self.inputs = at
         self.channels = image.shape[2]
 
-    def key(self) -> tuple:
+    def key(self) -> tuple[object, ...]:
         # the image's shape is compiled in (its sizes index the taps); its values are not
         return ("texture", self.image.shape, int(self.mode))
 
@@ -60,7 +61,7 @@ def texture(
     *,
     mode: str | Border = "wrap",
     cval: float = 0.0,
-    at: tuple | None = None,
+    at: tuple[Field | float, ...] | None = None,
 ) -> Field:
     """An image as a field: bilinear lookup at texture coordinates (docs/lectures.md, Resampling).
 
@@ -91,8 +92,8 @@ def texture(
 
     Notes
     -----
-    Kernel ``kernels/field/texture.cl`` (the taps are gathered lane by lane, so a lookup
-    costs more than a noise octave). The image is a kernel argument: a new image of the same
+    A lookup gathers its four taps pixel by pixel, so it costs more than a noise octave.
+    The image is a kernel argument: a new image of the same
     shape does not rebuild.
 
     Examples
@@ -130,4 +131,5 @@ def texture(
         for i, a in enumerate(at):
             if a.channels != 1:
                 raise InvalidArgumentError(f"at[{i}] must be a 1-channel field, got {a.channels}")
-    return Texture(array, mode, cval, tuple(at))
+    # at is coords() or the checked pair above
+    return Texture(array, mode, cval, cast("tuple[Field, Field]", tuple(at)))

@@ -79,7 +79,7 @@ class Voronoi(Generator):
         self.metric, self.output = metric, output
         self.channels = 2 if output == VoronoiOutput.POSITION else 1
 
-    def key(self) -> tuple:
+    def key(self) -> tuple[object, ...]:
         return ("voronoi", self.tileable, int(self.metric), int(self.output))
 
     def call(self, positions: Sequence[str], seed: str, period: str, extra: Sequence[str]) -> str:
@@ -130,7 +130,7 @@ def voronoi(
     output: str = "f1",
     smoothness: float = 0.0,
     tileable: bool = False,
-    at: tuple | None = None,
+    at: tuple[Field | float, ...] | None = None,
 ) -> Field:
     """Voronoi cell texture: distances to, and properties of, the nearest jittered sites.
 
@@ -184,20 +184,18 @@ def voronoi(
 
     Notes
     -----
-    Kernel ``kernels/voronoi/cells.cl`` (its header states why the adaptive ring search is
-    exact and the tie rule: smaller distance, then smaller lattice row, then column); the
-    lecture notes' Voronoi diagrams (docs/lectures.md), with one jittered site per lattice
-    cell as in Worley 1996, "A Cellular Texture Basis Function".
-    Against the brute-force float64 reference (``tests/test_voronoi.py``): max
-    error 2e-6 for euclidean, manhattan and chebyshev outputs at every jitter; minkowski
-    distances are ill-conditioned near the axes for small exponents (relative error 2.5e-4 at
-    exponent 0.25, 1.8e-5 at 0.5, <= 8e-6 from 0.7 to 30; 6e-8 with precision="float64").
-    The minkowski ``edge`` is a one-dimensional minimisation along each bisector
-    (``kernels/voronoi/minkowski_edge.cl``): max error 2e-6 at exponents 1.02 to 32 and jitter
-    0 to 1 (25,500 random points); it samples the bisector, which is verified, not proven, to
-    find the minimum.
-    Usable as the base of :func:`texlib.fbm`, :func:`texlib.turbulence` and :func:`texlib.ridged`
-    (1-channel outputs).
+    The search is exact (it widens its ring of cells until no site beyond can be nearer;
+    docs/architecture.md points at the proof), and ties go to the smaller distance, then the
+    smaller lattice row, then column. The lecture notes' Voronoi diagrams (docs/lectures.md),
+    with one jittered site per lattice cell as in Worley 1996, "A Cellular Texture Basis
+    Function". Against the brute-force float64 reference (``tests/test_voronoi.py``): max error
+    2e-6 for euclidean, manhattan and chebyshev outputs at every jitter; minkowski distances are
+    ill-conditioned near the axes for small exponents (relative error 2.5e-4 at exponent 0.25,
+    1.8e-5 at 0.5, <= 8e-6 from 0.7 to 30; 6e-8 with precision="float64"). The minkowski
+    ``edge`` is a one-dimensional minimisation along each bisector: max error 2e-6 at exponents
+    1.02 to 32 and jitter 0 to 1 (25,500 random points); it samples the bisector, which is
+    verified, not proven, to find the minimum. Usable as the base of :func:`texlib.fbm`,
+    :func:`texlib.turbulence` and :func:`texlib.ridged` (1-channel outputs).
 
     Examples
     --------

@@ -42,7 +42,7 @@ import pyopencl as cl
 
 from .._runtime.context import Runtime, on_clear_caches, scalar_types
 from .._runtime.device import DeviceFacts
-from .._runtime.launch import Kernel
+from .._runtime.launch import Kernel, LaunchArgs
 from .._runtime.programs import inline_includes
 from .._runtime.warm import ProgramSpec
 from ..errors import GraphError
@@ -201,7 +201,7 @@ class Generated:
         return sum(a.buffers for a in self.arities)
 
 
-def _structure(order: Sequence[Field]) -> tuple:
+def _structure(order: Sequence[Field]) -> tuple[tuple[object, ...], ...]:
     index = {id(node): i for i, node in enumerate(order)}
     return tuple(
         (node.key(), node.arity(), tuple(index[id(c)] for c in node.inputs)) for node in order
@@ -424,7 +424,7 @@ def generate(
 
 
 _lock = threading.Lock()
-_generated: OrderedDict = OrderedDict()
+_generated: OrderedDict[tuple[object, ...], Generated] = OrderedDict()
 
 
 @on_clear_caches
@@ -433,7 +433,7 @@ def _clear_generated() -> None:
         _generated.clear()
 
 
-def pack_arguments(rt: Runtime, gen: Generated, order: Sequence[Field]) -> dict[str, object]:
+def pack_arguments(rt: Runtime, gen: Generated, order: Sequence[Field]) -> LaunchArgs:
     """The graph's kernel arguments (``P``, ``U``, ``B0``, ...) for the nodes ``order`` (the
     graph's :func:`topo_order`), as buffers of ``rt``'s context, by parameter name.
 

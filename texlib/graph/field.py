@@ -40,8 +40,9 @@ import numpy as np
 from ..errors import ArgumentTypeError
 
 if TYPE_CHECKING:
-    import pyopencl as cl
+    import dask.array
 
+    from .._runtime.context import ContextArg
     from .codegen import Emitter, Val
 
 __all__ = ["Arity", "Field", "Packed", "Refs", "RowFusion"]
@@ -187,7 +188,7 @@ class Field:
         region: tuple[float, float, float, float] | None = None,
         halo: int = 0,
         dtype: np.typing.DTypeLike = np.float32,
-        ctx: cl.Context | cl.CommandQueue | None = None,
+        ctx: ContextArg = None,
         precision: str = "float32",
         out: np.ndarray | None = None,
     ) -> np.ndarray:
@@ -266,7 +267,7 @@ class Field:
         x: np.typing.ArrayLike,
         y: np.typing.ArrayLike,
         *,
-        ctx: cl.Context | cl.CommandQueue | None = None,
+        ctx: ContextArg = None,
         precision: str = "float32",
     ) -> np.ndarray:
         """Evaluate the field at arbitrary points.
@@ -300,7 +301,7 @@ class Field:
         region: tuple[float, float, float, float] | None = None,
         dtype: np.typing.DTypeLike = np.float32,
         precision: str = "float32",
-    ) -> Any:
+    ) -> dask.array.Array:
         """The render of this field as a lazy ``dask.array.Array`` of exact blocks.
 
         Parameters

@@ -33,9 +33,15 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import TYPE_CHECKING, cast
 
 from .._runtime.validate import check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
+
+if TYPE_CHECKING:
+    from collections.abc import Iterable
+
+    import numpy as np
 
 __all__ = ["AxisGrid", "axis_grid", "check_region"]
 
@@ -58,7 +64,7 @@ class AxisGrid:
     pitch: float
     exact: bool = False
 
-    def positions(self, n):
+    def positions(self, n: int) -> np.ndarray:
         """Return the float64 positions of samples ``0 .. n-1`` (as the kernel computes)."""
         import numpy as np
 
@@ -115,7 +121,7 @@ def axis_grid(lo: float, hi: float, n: int) -> AxisGrid:
     return AxisGrid(float(phase * simple), int(g0), pitch, exact=True)
 
 
-def check_region(region):
+def check_region(region: object) -> tuple[float, float, float, float]:
     """Validate ``region = (x0, y0, x1, y1)``; return it as floats (default the unit square).
 
     Raises
@@ -128,7 +134,8 @@ def check_region(region):
     if region is None:
         return (0.0, 0.0, 1.0, 1.0)
     try:
-        values = tuple(region)
+        # tuple() raises the TypeError handled below for anything not iterable
+        values = tuple(cast("Iterable[object]", region))
     except TypeError:
         raise ArgumentTypeError(
             f"region must be a tuple (x0, y0, x1, y1), got {region!r}"

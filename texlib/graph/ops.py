@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numbers
 from collections.abc import Sequence
+from types import NotImplementedType
+from typing import TypeGuard
 
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from .codegen import Emitter, Val
@@ -42,7 +44,7 @@ __all__ = [
 ]
 
 
-def _is_number(value: object) -> bool:
+def _is_number(value: object) -> TypeGuard[numbers.Real]:
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
@@ -61,7 +63,7 @@ class Coord(Field):
     def __init__(self, axis: int) -> None:
         self.axis = axis
 
-    def key(self) -> tuple:
+    def key(self) -> tuple[object, ...]:
         return ("coord", self.axis)
 
     def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
@@ -138,7 +140,7 @@ class Op(Field):
         self.channels = _broadcast_channels(op, self.inputs, names)
         self.includes = ("common/interp.cl",) if op == "smoothstep" else ()
 
-    def key(self) -> tuple:
+    def key(self) -> tuple[object, ...]:
         return ("op", self.op)
 
     def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
@@ -175,11 +177,12 @@ class Stack(Field):
         return f"stack({', '.join(c.describe() for c in self.inputs)})"
 
 
-def binary(op: str, a: object, b: object) -> Field:
+def binary(op: str, a: object, b: object) -> Field | NotImplementedType:
     """``a op b`` for Field operators (``NotImplemented`` when an operand is not a field or
     a number, so Python tries the other operand)."""
     if not (isinstance(a, Field) or _is_number(a)) or not (isinstance(b, Field) or _is_number(b)):
-        return NotImplemented
+        # mypy types NotImplemented as Any outside the operator methods themselves
+        return NotImplemented  # type: ignore[no-any-return]
     return Op(op, (as_field(a), as_field(b)), names=("left operand", "right operand"))
 
 
@@ -192,7 +195,25 @@ _X, _Y = Coord(0), Coord(1)
 
 
 def coords() -> tuple[Field, Field]:
-    """Return the texture coordinates ``(x, y)`` as fields (x right, y down)."""
+    """Return the texture coordinates ``(x, y)`` as fields.
+
+    ``x`` grows to the right and ``y`` down; a render covers the unit square ``[0, 1)^2``
+    unless given a ``region``, and pixel ``(r, c)`` samples its centre.
+
+    Returns
+    -------
+    (Field, Field)
+        ``x`` and ``y``, each a 1-channel field.
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> x, y = tl.coords()
+    >>> x.render((2, 4)).tolist()  # pixel centres across the unit square
+    [[0.125, 0.375, 0.625, 0.875], [0.125, 0.375, 0.625, 0.875]]
+    >>> y.render((2, 4))[:, 0].tolist()
+    [0.25, 0.75]
+    """
     return _X, _Y
 
 
@@ -252,12 +273,52 @@ def maximum(a: Field | float, b: Field | float) -> Field:
 
 
 def clamp(a: Field | float, lo: Field | float, hi: Field | float) -> Field:
-    """``minimum(maximum(a, lo), hi)``."""
+    """Clamp ``a`` to ``[lo, hi]``: ``minimum(maximum(a, lo), hi)``, element-wise.
+
+    Parameters
+    ----------
+    a, lo, hi : Field or float
+        The values and the bounds (fields or numbers; ``lo <= hi`` is the caller's).
+
+    Returns
+    -------
+    Field
+        A field with the channels of its inputs (numbers broadcast).
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> x, _ = tl.coords()
+    >>> tl.clamp(4 * x - 1, 0, 1).render((1, 4)).tolist()
+    [[0.0, 0.5, 1.0, 1.0]]
+    """
     return _function("clamp", a, lo, hi, names=("a", "lo", "hi"))
 
 
 def mix(a: Field | float, b: Field | float, t: Field | float) -> Field:
-    """Linear blend ``a + (b - a) * t`` (``t`` = 0 gives ``a``, 1 gives ``b``)."""
+    """Linear blend ``a + (b - a) * t``: ``t = 0`` gives ``a``, ``t = 1`` gives ``b``.
+
+    Parameters
+    ----------
+    a, b : Field or float
+        The two ends (fields, numbers, or multi-channel fields such as colours).
+    t : Field or float
+        The blend weight; not clamped, so values outside [0, 1] extrapolate.
+
+    Returns
+    -------
+    Field
+        A field with the channels of its inputs (numbers broadcast).
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> x, _ = tl.coords()
+    >>> tl.mix(10, 20, x).render((1, 4)).tolist()
+    [[11.25, 13.75, 16.25, 18.75]]
+    >>> tl.mix(tl.stack(1, 0, 0), tl.stack(0, 0, 1), 0.25).render((1, 1))[0, 0].tolist()
+    [0.75, 0.0, 0.25]
+    """
     return _function("mix", a, b, t, names=("a", "b", "t"))
 
 
@@ -269,10 +330,30 @@ def smoothstep(edge0: Field | float, edge1: Field | float, a: Field | float) -> 
 def stack(*fields: Field | float) -> Field:
     """Combine 2-4 channels (fields or numbers) into one multi-channel field.
 
+    Parameters
+    ----------
+    *fields : Field or float
+        The channels in order (a multi-channel field adds all of its channels).
+
+    Returns
+    -------
+    Field
+        A field whose renders are ``(rows, cols, channels)``.
+
     Raises
     ------
-    ValueError
-        If the total channel count is not in [2, 4].
+    texlib.InvalidArgumentError
+        (a ``ValueError``) If the total channel count is not in [2, 4].
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> x, y = tl.coords()
+    >>> rgb = tl.stack(x, y, 0.5)
+    >>> rgb.render((2, 2)).shape
+    (2, 2, 3)
+    >>> rgb.render((2, 2))[0, 1].tolist()
+    [0.75, 0.25, 0.5]
     """
     items = [as_field(f, f"fields[{i}]") for i, f in enumerate(fields)]
     total = sum(f.channels for f in items)

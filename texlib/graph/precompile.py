@@ -6,7 +6,7 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 
-from .._runtime.context import runtime
+from .._runtime.context import ContextArg, runtime
 from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_int
 from .._runtime.warm import build_programs
@@ -25,7 +25,7 @@ def precompile(
     jobs: int | None = None,
     precision: str = "float32",
     dtype: np.typing.DTypeLike = np.float32,
-    ctx: object = None,
+    ctx: ContextArg = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> int:
     """Build the kernels that rendering ``fields`` needs, several programs at a time.

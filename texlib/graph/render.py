@@ -15,7 +15,7 @@ import numpy as np
 import pyopencl as cl
 
 from .._runtime.buffers import OutputBuffer, aligned_empty
-from .._runtime.context import Runtime, runtime
+from .._runtime.context import ContextArg, Runtime, runtime
 from .._runtime.memory import check_memory, opencl_operation
 from .._runtime.validate import check_choice, check_coordinates, check_int, check_shape
 from ..errors import ArgumentTypeError, InvalidArgumentError
@@ -31,7 +31,7 @@ MAX_SIDE = 1 << 16
 
 def compile_field(
     field: Field,
-    ctx: object,
+    ctx: ContextArg,
     precision: str,
     dtype: np.typing.DTypeLike,
     *,
@@ -113,7 +113,7 @@ def render(
     region: Sequence[float] | None = None,
     halo: int = 0,
     dtype: np.typing.DTypeLike = np.float32,
-    ctx: object = None,
+    ctx: ContextArg = None,
     precision: str = "float32",
     out: np.ndarray | None = None,
 ) -> np.ndarray:
@@ -143,7 +143,7 @@ def render_window(
     *,
     region: Sequence[float] | None = None,
     dtype: np.typing.DTypeLike = np.float32,
-    ctx: object = None,
+    ctx: ContextArg = None,
     precision: str = "float32",
 ) -> np.ndarray:
     """Rows ``r0:r1`` and columns ``c0:c1`` (``window = (r0, r1, c0, c1)``) of the render
@@ -230,7 +230,7 @@ def sample(
     x: np.typing.ArrayLike,
     y: np.typing.ArrayLike,
     *,
-    ctx: object = None,
+    ctx: ContextArg = None,
     precision: str = "float32",
 ) -> np.ndarray:
     """Evaluate ``field`` at points; see :meth:`texlib.Field.sample`."""
@@ -274,7 +274,7 @@ def sample(
     return result.copy() if n < padded else result
 
 
-def show_source(field: Field, *, precision: str = "float32", ctx: object = None) -> str:
+def show_source(field: Field, *, precision: str = "float32", ctx: ContextArg = None) -> str:
     """Return the OpenCL C that :meth:`Field.render` builds for ``field`` (includes inlined).
 
     The numbers of the graph do not appear: they are the arrays ``P`` and ``U``.

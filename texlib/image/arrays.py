@@ -71,5 +71,6 @@ def to_layout(
         if integers == "float":
             return res.astype(np.float32, copy=False)
         info = np.iinfo(dtype)
-        return np.clip(np.rint(res), info.min, info.max).astype(dtype)
+        rounded: np.ndarray = np.clip(np.rint(res), info.min, info.max)  # ufuncs give Any
+        return rounded.astype(dtype)
     return res.astype(dtype, copy=False)

@@ -30,20 +30,27 @@ result for any field. The region's pixel pitch must divide the unit square.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, TypeVar, cast
 
 import numpy as np
 import pyopencl as cl
 
 from .._runtime.buffers import OutputBuffer, copied_buffer, host_buffer, new_output
-from .._runtime.context import Runtime, runtime
-from .._runtime.launch import Kernel
+from .._runtime.context import ContextArg, Runtime, runtime
+from .._runtime.launch import Kernel, LaunchArgs
 from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_int, check_real, is_dask_array
 from ..errors import InvalidArgumentError
 from .arrays import to_layout
 from .border import MODES, Border, border_index, border_mode
-from .sources import Source, source_of
+from .sources import Source, Taps, source_of
+
+if TYPE_CHECKING:
+    import dask.array
+
+    from ..graph.field import Field
 
 __all__ = [
     "MODES",
@@ -59,6 +66,8 @@ __all__ = [
     "sobel",
 ]
 
+
+_T = TypeVar("_T")
 
 # ---- kernels, devices -------------------------------------------------------------------------
 
@@ -105,7 +114,7 @@ def _finish(out: np.ndarray, src: Source, kind: str) -> np.ndarray:
     return to_layout(out, src.channels, src.dtype, integers="float" if kind == "float" else "round")
 
 
-def _pair(name, value, check):
+def _pair(name: str, value: object, check: Callable[[str, object], _T]) -> tuple[_T, _T]:
     """A number or a pair of numbers -> (axis 0, axis 1), each checked by ``check``."""
     if isinstance(value, (tuple, list, np.ndarray)):
         values = tuple(value)
@@ -113,11 +122,12 @@ def _pair(name, value, check):
             raise InvalidArgumentError(
                 f"{name} must be a number or a pair (rows, cols), got {value!r}"
             )
-        return tuple(check(f"{name}[{i}]", v) for i, v in enumerate(values))
+        # two values, checked above
+        return cast("tuple[_T, _T]", tuple(check(f"{name}[{i}]", v) for i, v in enumerate(values)))
     return (check(name, value), check(name, value))
 
 
-def _cval(value):
+def _cval(value: object) -> float:
     return check_real("cval", value)
 
 
@@ -126,7 +136,9 @@ def _cval(value):
 _MAX_TAPS = 1 << 24
 
 
-def _fold(weights, origin, n, mode, pmin, pmax):
+def _fold(
+    weights: np.ndarray, origin: int, n: int, mode: Border, pmin: int, pmax: int
+) -> tuple[np.ndarray, int]:
     """Fold taps that reach past a whole period of the extension (or wholly past an edge in
     nearest/constant mode) so that a kernel longer than the image costs at most ~2n taps.
 
@@ -186,7 +198,13 @@ def _correlate(
     out = new_output(rt, "filter output", (planes, rows, cols), work)
     in_buf = host_buffer(rt.context, src.planes)
     wy_buf, wx_buf = copied_buffer(rt.context, wy), copied_buffer(rt.context, wx)
-    common = {"src": in_buf, "rows": in_rows, "cols": in_cols, "mode": int(mode), "cval": cval}
+    common: LaunchArgs = {
+        "src": in_buf,
+        "rows": in_rows,
+        "cols": in_cols,
+        "mode": int(mode),
+        "cval": cval,
+    }
     if not force_direct and stage_bytes + mid_bytes <= tiles.local_bytes:
         with OutputBuffer(rt, out) as buf:
             kernels["correlate_grid"].launch(
@@ -249,19 +267,26 @@ def _correlate(
     return out
 
 
-def _taps(weights, origin):
+def _taps(weights: np.ndarray, origin: int) -> tuple[int, int]:
     return (-origin, len(weights) - 1 - origin)
 
 
-def _on_dask(func, image, taps, mode, **kwargs):
+def _on_dask(
+    func: Callable[..., np.ndarray],
+    image: dask.array.Array,
+    taps: Sequence[tuple[int, int]],
+    mode: Border,
+    **kwargs: object,
+) -> dask.array.Array:
     """``func`` over the blocks of a Dask array ``image``, each grown by the halo ``taps``."""
     from ..tiles.arrays import filter_dask
 
-    depth = tuple(max(-lo, hi, 0) for lo, hi in taps)
+    # taps has one pair per axis: (rows, cols)
+    depth = cast("tuple[int, int]", tuple(max(-lo, hi, 0) for lo, hi in taps))
     return filter_dask(func, image, depth, mode.name.lower(), kwargs)
 
 
-def gaussian_weights(sigma, truncate=4.0):
+def gaussian_weights(sigma: float, truncate: float = 4.0) -> tuple[np.ndarray, int]:
     """The 1-D Gaussian weights texlib (and scipy.ndimage.gaussian_filter) use.
 
     Returns
@@ -284,23 +309,39 @@ def gaussian_weights(sigma, truncate=4.0):
     return phi / phi.sum(), radius
 
 
-def _sigma(name, value):
+def _sigma(name: str, value: object) -> float:
     return check_real(name, value, low=0.0)
 
 
-def _run_gaussian(rt, src, sigmas, truncate, mode, cval):
+def _run_gaussian(
+    rt: Runtime,
+    src: Source,
+    sigmas: tuple[float, float],
+    truncate: float,
+    mode: Border,
+    cval: float,
+) -> np.ndarray:
     (wy, ry0), (wx, rx0) = (gaussian_weights(s, truncate) for s in sigmas)
     return _correlate(rt, src, wy, ry0, wx, rx0, mode, cval)
 
 
-def _gaussian_taps(sigmas, truncate):
-    return tuple(_taps(*gaussian_weights(s, truncate)) for s in sigmas)
+def _gaussian_taps(sigmas: tuple[float, float], truncate: float) -> Taps:
+    # one pair of taps per axis
+    return cast("Taps", tuple(_taps(*gaussian_weights(s, truncate)) for s in sigmas))
 
 
 @opencl_operation("gaussian")
 def gaussian(
-    image, sigma, *, mode="reflect", truncate=4.0, cval=0.0, shape=None, region=None, ctx=None
-):
+    image: np.typing.ArrayLike | Field,
+    sigma: float | Sequence[float],
+    *,
+    mode: str | Border = "reflect",
+    truncate: float = 4.0,
+    cval: float = 0.0,
+    shape: tuple[int, int] | None = None,
+    region: tuple[float, float, float, float] | None = None,
+    ctx: ContextArg = None,
+) -> np.ndarray | Any:
     """Gaussian blur, separable, as ``scipy.ndimage.gaussian_filter``.
 
     Parameters
@@ -340,10 +381,9 @@ def gaussian(
 
     Notes
     -----
-    Kernel ``kernels/filter/convolve.cl`` (the lecture notes' smoothing and blur):
-    weights ``exp(-x^2 / (2 sigma^2))`` normalised to sum 1, applied along axis 0 then axis
-    1 from a local-memory tile. A radius larger than the image is exact in every mode (taps
-    past a whole period of the extension are folded). NaN pixels spread only to the pixels
+    The lecture notes' smoothing and blur: weights ``exp(-x^2 / (2 sigma^2))`` normalised to sum
+    1, applied along axis 0 then axis 1. A radius larger than the image is exact in every mode
+    (taps past a whole period of the extension are folded). NaN pixels spread only to the pixels
     whose window holds them. Accuracy against scipy (float32): <= 1e-6 for values in [0, 1].
 
     Examples
@@ -377,12 +417,21 @@ def gaussian(
     return _finish(_run_gaussian(rt, src, sigmas, truncate, mode, cval), src, "same")
 
 
-def _size(name, value):
+def _size(name: str, value: object) -> int:
     return check_int(name, value, low=1, high=_MAX_TAPS)
 
 
 @opencl_operation("box")
-def box(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=None):
+def box(
+    image: np.typing.ArrayLike | Field,
+    size: int | Sequence[int],
+    *,
+    mode: str | Border = "reflect",
+    cval: float = 0.0,
+    shape: tuple[int, int] | None = None,
+    region: tuple[float, float, float, float] | None = None,
+    ctx: ContextArg = None,
+) -> np.ndarray | Any:
     """Box (moving average) filter, as ``scipy.ndimage.uniform_filter``.
 
     Parameters
@@ -408,9 +457,8 @@ def box(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=N
 
     Notes
     -----
-    Kernel ``kernels/filter/convolve.cl`` (the lecture notes' averaging), weights ``1/size``
-    per axis. scipy sums with a running sum, so there one NaN spoils the rest of its row;
-    here a NaN reaches only the windows that hold it.
+    The lecture notes' averaging: weights ``1/size`` per axis. scipy sums with a running sum, so
+    there one NaN spoils the rest of its row; here a NaN reaches only the windows that hold it.
 
     Examples
     --------
@@ -423,7 +471,7 @@ def box(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=N
     mode = border_mode(mode)
     cval = _cval(cval)
     weights = [(np.full(s, 1.0 / s), s // 2) for s in sizes]
-    taps = tuple(_taps(*w) for w in weights)
+    taps = cast("Taps", tuple(_taps(*w) for w in weights))  # one pair per axis
     if is_dask_array(image):
         return _on_dask(
             box, image, taps, mode, size=sizes, cval=cval, shape=shape, region=region, ctx=ctx
@@ -434,14 +482,14 @@ def box(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=N
     return _finish(_correlate(rt, src, wy, ry0, wx, rx0, mode, cval), src, "same")
 
 
-def _centre(src, mode, cval):
+def _centre(src: Source, mode: Border, cval: float) -> np.ndarray:
     """The input pixel under each output pixel, planes ``(P, rows, cols)``."""
     rows, cols = src.out_shape
     oy, ox = src.offset
     in_rows, in_cols = src.in_shape
     iy = border_index(np.arange(oy, oy + rows), in_rows, mode)
     ix = border_index(np.arange(ox, ox + cols), in_cols, mode)
-    centre = src.planes[:, np.maximum(iy, 0)][:, :, np.maximum(ix, 0)]
+    centre: np.ndarray = src.planes[:, np.maximum(iy, 0)][:, :, np.maximum(ix, 0)]
     if mode == Border.CONSTANT:
         centre[:, iy < 0] = cval
         centre[:, :, ix < 0] = cval
@@ -450,17 +498,17 @@ def _centre(src, mode, cval):
 
 @opencl_operation("sharpen")
 def sharpen(
-    image,
-    sigma,
-    amount=1.0,
+    image: np.typing.ArrayLike | Field,
+    sigma: float | Sequence[float],
+    amount: float = 1.0,
     *,
-    mode="reflect",
-    truncate=4.0,
-    cval=0.0,
-    shape=None,
-    region=None,
-    ctx=None,
-):
+    mode: str | Border = "reflect",
+    truncate: float = 4.0,
+    cval: float = 0.0,
+    shape: tuple[int, int] | None = None,
+    region: tuple[float, float, float, float] | None = None,
+    ctx: ContextArg = None,
+) -> np.ndarray | Any:
     """Unsharp mask: ``image + amount * (image - gaussian(image, sigma))``.
 
     Parameters
@@ -487,8 +535,8 @@ def sharpen(
 
     Notes
     -----
-    The blur is :func:`gaussian` (``kernels/filter/convolve.cl``), the combination is done
-    in the working precision on the host. Same formula as
+    The blur is :func:`gaussian`; ``image + amount * (image - blurred)`` is computed in the
+    working precision. Same formula as
     ``skimage.filters.unsharp_mask(..., preserve_range=True)`` without its clipping.
 
     Examples
@@ -585,8 +633,8 @@ def _edges(
     cval: float,
     shape: tuple[int, int] | None,
     region: tuple[float, float, float, float] | None,
-    ctx: object,
-) -> np.ndarray:
+    ctx: ContextArg,
+) -> np.ndarray | Any:
     mode = border_mode(mode)
     cval = _cval(cval)
     if is_dask_array(image):
@@ -610,7 +658,16 @@ def _edges(
 
 
 @opencl_operation("sobel")
-def sobel(image, *, axis=None, mode="reflect", cval=0.0, shape=None, region=None, ctx=None):
+def sobel(
+    image: np.typing.ArrayLike | Field,
+    *,
+    axis: int | None = None,
+    mode: str | Border = "reflect",
+    cval: float = 0.0,
+    shape: tuple[int, int] | None = None,
+    region: tuple[float, float, float, float] | None = None,
+    ctx: ContextArg = None,
+) -> np.ndarray | Any:
     """Sobel derivative along an axis, or the gradient magnitude, scaled as scipy.
 
     Parameters
@@ -636,9 +693,9 @@ def sobel(image, *, axis=None, mode="reflect", cval=0.0, shape=None, region=None
 
     Notes
     -----
-    Kernel ``kernels/filter/edges.cl`` (the lecture notes' edge detection): ``[-1, 0, 1]``
-    along ``axis`` and ``[1, 2, 1]`` across it, the two 1-D passes with scipy's border
-    semantics. Accuracy against scipy (float32): <= 2e-6 for values in [0, 1].
+    The lecture notes' edge detection: ``[-1, 0, 1]`` along ``axis`` and ``[1, 2, 1]`` across
+    it, the two 1-D passes with scipy's border semantics. Accuracy against scipy (float32): <=
+    2e-6 for values in [0, 1].
 
     Examples
     --------
@@ -658,7 +715,15 @@ def sobel(image, *, axis=None, mode="reflect", cval=0.0, shape=None, region=None
 
 
 @opencl_operation("laplacian")
-def laplacian(image, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=None):
+def laplacian(
+    image: np.typing.ArrayLike | Field,
+    *,
+    mode: str | Border = "reflect",
+    cval: float = 0.0,
+    shape: tuple[int, int] | None = None,
+    region: tuple[float, float, float, float] | None = None,
+    ctx: ContextArg = None,
+) -> np.ndarray | Any:
     """The 5-point Laplacian ``d2/dy2 + d2/dx2``, as ``scipy.ndimage.laplace``.
 
     Parameters
@@ -680,8 +745,8 @@ def laplacian(image, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=N
 
     Notes
     -----
-    Kernel ``kernels/filter/edges.cl`` (the lecture notes' edge detection): ``[1, -2, 1]``
-    along each axis, summed. Accuracy against scipy (float32): <= 2e-6 for values in [0, 1].
+    The lecture notes' edge detection: ``[1, -2, 1]`` along each axis, summed. Accuracy against
+    scipy (float32): <= 2e-6 for values in [0, 1].
 
     Examples
     --------
@@ -697,12 +762,21 @@ def laplacian(image, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=N
 _MEDIAN_MAX = 7
 
 
-def _median_size(name, value):
+def _median_size(name: str, value: object) -> int:
     return check_int(name, value, low=1, high=_MEDIAN_MAX)
 
 
 @opencl_operation("median")
-def median(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ctx=None):
+def median(
+    image: np.typing.ArrayLike | Field,
+    size: int | Sequence[int],
+    *,
+    mode: str | Border = "reflect",
+    cval: float = 0.0,
+    shape: tuple[int, int] | None = None,
+    region: tuple[float, float, float, float] | None = None,
+    ctx: ContextArg = None,
+) -> np.ndarray | Any:
     """Median filter over a small window, as ``scipy.ndimage.median_filter``.
 
     Parameters
@@ -729,9 +803,8 @@ def median(image, size, *, mode="reflect", cval=0.0, shape=None, region=None, ct
 
     Notes
     -----
-    Kernel ``kernels/filter/median.cl`` (the lecture notes' smoothing): per pixel, the
-    ``n // 2 + 1`` smallest window values kept sorted by branch-free vector
-    compare-exchanges, from a local-memory tile. Equal to scipy exactly (no arithmetic).
+    The lecture notes' smoothing by rank: each output is the middle value of its window
+    (no arithmetic), so results equal scipy's exactly.
 
     Examples
     --------

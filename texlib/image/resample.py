@@ -20,13 +20,15 @@ from __future__ import annotations
 
 import contextlib
 import functools
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 import pyopencl as cl
 
 from .._runtime.buffers import OutputBuffer, copied_buffer, host_buffer, new_output
-from .._runtime.context import Runtime, on_clear_caches, runtime
+from .._runtime.context import ContextArg, Runtime, on_clear_caches, runtime
 from .._runtime.launch import Kernel
 from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_coordinates, check_int, check_real, check_shape
@@ -46,7 +48,7 @@ __all__ = [
 # ---- weight tables ---------------------------------------------------------------------------
 
 
-def linear_weights(n, m, mode="nearest"):
+def linear_weights(n: int, m: int, mode: str | Border = "nearest") -> tuple[np.ndarray, np.ndarray]:
     """The bilinear table for resizing an axis of ``n`` pixels to ``m``.
 
     Output ``d`` samples input position ``p = (d + 0.5) n / m - 0.5`` (half-pixel centres),
@@ -78,7 +80,7 @@ def linear_weights(n, m, mode="nearest"):
     return idx.astype(np.int32), fx
 
 
-def area_weights(n, m):
+def area_weights(n: int, m: int) -> tuple[np.ndarray, np.ndarray]:
     """Exact area-average table for an axis of ``n`` pixels to ``m`` (cv2 INTER_AREA).
 
     Output pixel ``i`` covers input ``[i n/m, (i+1) n/m)``; input pixel ``j`` covers
@@ -106,7 +108,7 @@ class _Table:
     idx: np.ndarray
     weights: np.ndarray  # fx for "linear", (m, k) weights for "area"
 
-    def general(self):
+    def general(self) -> tuple[np.ndarray, np.ndarray]:
         """(idx, weights) of shape (m, k) for the general table kernel."""
         if self.kind == "area":
             return self.idx, self.weights
@@ -244,13 +246,18 @@ def _enqueue_resize(
     kernel.launch(rt.queue, grid, local_size=local, wait=False, **args)
 
 
-def _mip_tables(in_shape, out_shape):
-    return tuple(
-        _table(n, m, True, int(Border.NEAREST)) for n, m in zip(in_shape, out_shape, strict=True)
+def _mip_tables(in_shape: tuple[int, int], out_shape: tuple[int, int]) -> tuple[_Table, _Table]:
+    # a table per axis
+    return cast(
+        "tuple[_Table, _Table]",
+        tuple(
+            _table(n, m, True, int(Border.NEAREST))
+            for n, m in zip(in_shape, out_shape, strict=True)
+        ),
     )
 
 
-def _device_level(in_shape):
+def _device_level(in_shape: tuple[int, int]) -> bool | int:
     """Whether a mip level is computed on the device (else on the host, when it is small
     and even: a launch would cost more than the arithmetic)."""
     rows, cols = in_shape
@@ -261,7 +268,15 @@ def _device_level(in_shape):
 
 
 @opencl_operation("resize_bilinear")
-def resize_bilinear(image, shape, *, antialias=True, mode="nearest", cval=0.0, ctx=None):
+def resize_bilinear(
+    image: np.typing.ArrayLike,
+    shape: tuple[int, int],
+    *,
+    antialias: bool = True,
+    mode: str | Border = "nearest",
+    cval: float = 0.0,
+    ctx: ContextArg = None,
+) -> np.ndarray:
     """Resize with half-pixel centres: bilinear, area-averaged where it shrinks.
 
     Parameters
@@ -305,9 +320,8 @@ def resize_bilinear(image, shape, *, antialias=True, mode="nearest", cval=0.0, c
 
     Notes
     -----
-    Kernels ``kernels/resample/bilinear.cl`` (``resize_grid``: separable tables, the lecture
-    notes' bilinear formula) and ``kernels/resample/mip.cl`` (exact 2x: 2048 -> 1024 either
-    way).
+    The lecture notes' bilinear formula (docs/lectures.md, Resampling), applied separably;
+    an exact halving averages 2x2 blocks.
 
     Examples
     --------
@@ -336,7 +350,13 @@ def resize_bilinear(image, shape, *, antialias=True, mode="nearest", cval=0.0, c
 
 
 @opencl_operation("mipmaps")
-def mipmaps(image, *, levels=None, mode="wrap", ctx=None):
+def mipmaps(
+    image: np.typing.ArrayLike,
+    *,
+    levels: int | None = None,
+    mode: str | Border = "wrap",
+    ctx: ContextArg = None,
+) -> list[np.ndarray]:
     """The mip chain ``[image, half, quarter, ..., 1x1]`` by exact area averages.
 
     Parameters
@@ -369,12 +389,9 @@ def mipmaps(image, *, levels=None, mode="wrap", ctx=None):
 
     Notes
     -----
-    Kernels ``kernels/resample/mip.cl`` (even sides: ``((a + b) + (c + d)) / 4``) and
-    ``kernels/resample/bilinear.cl`` ``resize_grid`` with exact area tables (odd sides).
-    Float levels are enqueued back to back (each kernel reads the level above on the
-    device, one wait in all); levels of at most 128 x 128 even input are averaged on the
-    host with the same float operations (bit-identical). The lecture notes' resampling
-    (docs/lectures.md, Resampling).
+    Even sides average ``((a + b) + (c + d)) / 4``; odd sides use the exact area weights.
+    The lecture notes' resampling (docs/lectures.md, Resampling).
+    :func:`texlib.io.write_tiled` streams the same levels band by band, with the same bits.
 
     Examples
     --------
@@ -453,7 +470,15 @@ def mipmaps(image, *, levels=None, mode="wrap", ctx=None):
 
 
 @opencl_operation("sample_bilinear")
-def sample_bilinear(image, u, v, *, mode="wrap", cval=0.0, ctx=None):
+def sample_bilinear(
+    image: np.typing.ArrayLike,
+    u: np.typing.ArrayLike,
+    v: np.typing.ArrayLike,
+    *,
+    mode: str | Border = "wrap",
+    cval: float = 0.0,
+    ctx: ContextArg = None,
+) -> np.ndarray:
     """Bilinear lookup at texture coordinates, by the lecture notes' formula (docs/lectures.md).
 
     Parameters
@@ -485,12 +510,11 @@ def sample_bilinear(image, u, v, *, mode="wrap", cval=0.0, ctx=None):
 
     Notes
     -----
-    Kernel ``kernels/resample/bilinear.cl`` (``sample_points``, device function
-    ``tl_bilinear_tap``): ``a = u cols - 0.5``, ``i = floor(a)``, ``dx = a - i`` (likewise
-    ``b, j, dy`` from ``v`` and rows), then
-    ``(1-dx)(1-dy) T[i,j] + dx(1-dy) T[i+1,j] + (1-dx) dy T[i,j+1] + dx dy T[i+1,j+1]``
-    with ``T[i, j]`` the pixel of column i, row j. Coordinates and weights are double on
-    fp64 devices: within 1e-6 of the float64 formula for values in [0, 1].
+    The lecture notes' bilinear formula: ``a = u cols - 0.5``, ``i = floor(a)``, ``dx = a - i``
+    (likewise ``b, j, dy`` from ``v`` and rows), then ``(1-dx)(1-dy) T[i,j] + dx(1-dy) T[i+1,j]
+    + (1-dx) dy T[i,j+1] + dx dy T[i+1,j+1]`` with ``T[i, j]`` the pixel of column i, row j.
+    Coordinates and weights are double on fp64 devices: within 1e-6 of the float64 formula for
+    values in [0, 1].
 
     Examples
     --------
@@ -537,9 +561,10 @@ def sample_bilinear(image, u, v, *, mode="wrap", cval=0.0, ctx=None):
     return result
 
 
-def _bounds(name, value):
+def _bounds(name: str, value: object) -> tuple[float, float, float, float]:
     try:
-        values = tuple(value)
+        # tuple() raises the TypeError handled below for anything not iterable
+        values = tuple(cast("Iterable[object]", value))
     except TypeError:
         raise ArgumentTypeError(
             f"{name} must be a tuple (r_min, s_min, r_max, s_max), got {value!r}"
@@ -552,7 +577,12 @@ def _bounds(name, value):
     return r0, s0, r1, s1
 
 
-def planar_uv(points, bounds, *, uv=(0.0, 0.0, 1.0, 1.0)):
+def planar_uv(
+    points: np.typing.ArrayLike,
+    bounds: tuple[float, float, float, float],
+    *,
+    uv: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0),
+) -> tuple[np.ndarray, np.ndarray]:
     """Planar mapping of surface points to texture coordinates (docs/lectures.md, Texture mapping).
 
     ``u = u_min + (r - r_min) / (r_max - r_min) * (u_max - u_min)`` and likewise ``v`` from
@@ -629,7 +659,13 @@ def mip_footprint(in_shape: tuple[int, int], r0: int, r1: int) -> tuple[int, int
 
 @opencl_operation("mip_rows")
 def mip_rows(
-    band: np.ndarray, band_start: int, in_shape: tuple[int, int], r0: int, r1: int, *, ctx=None
+    band: np.ndarray,
+    band_start: int,
+    in_shape: tuple[int, int],
+    r0: int,
+    r1: int,
+    *,
+    ctx: ContextArg = None,
 ) -> np.ndarray:
     """Rows ``[r0, r1)`` of the mip level below a level of ``in_shape``, from ``band``: the
     rows ``band_start:`` of that level (all its columns, at least :func:`mip_footprint`).

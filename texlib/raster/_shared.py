@@ -10,7 +10,7 @@ import pyopencl as cl
 from .._runtime.buffers import copied_buffer
 from .._runtime.context import Runtime
 from .._runtime.device import DeviceFacts
-from .._runtime.launch import Kernel
+from .._runtime.launch import Kernel, LaunchArgs
 from .._runtime.validate import check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
 
@@ -51,7 +51,7 @@ def band_local(facts: DeviceFacts) -> tuple[int, ...] | None:
     return (1,) if facts.points_local_size is not None else None
 
 
-def as_real_array(name, value):
+def as_real_array(name: str, value: object) -> np.ndarray:
     try:
         arr = np.asarray(value)
     except (ValueError, TypeError):
@@ -65,10 +65,10 @@ class Contours:
     """Closed contours as one float64 vertex array ``xy`` (V, 2) and each contour's first
     vertex index ``start`` and vertex count ``count``."""
 
-    def __init__(self, xy, start, count):
+    def __init__(self, xy: np.ndarray, start: np.ndarray, count: np.ndarray) -> None:
         self.xy, self.start, self.count = xy, start, count
 
-    def edges(self):
+    def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Every edge (x0, y0, x1, y1), each contour closed by its last-to-first edge."""
         n = len(self.xy)
         nxt = np.arange(1, n + 1)
@@ -77,7 +77,7 @@ class Contours:
         return x, y, x[nxt], y[nxt]
 
 
-def _check_contour(name, arr):
+def _check_contour(name: str, arr: np.ndarray) -> np.ndarray:
     if arr.ndim != 2 or arr.shape[1] != 2:
         raise InvalidArgumentError(
             f"{name} must be an (N, 2) array of (x, y) vertices, got shape {arr.shape}"
@@ -89,7 +89,7 @@ def _check_contour(name, arr):
     return arr
 
 
-def _stacked(name, arr):
+def _stacked(name: str, arr: np.ndarray) -> Contours:
     """Contours from a (K, N, 2) array, checked at once."""
     if arr.shape[0] == 0:
         raise InvalidArgumentError(f"{name} must hold at least one contour, got shape {arr.shape}")
@@ -108,7 +108,7 @@ def _stacked(name, arr):
     return Contours(arr.reshape(-1, 2), np.arange(k) * n, np.full(k, n))
 
 
-def as_contours(polygons, name="polygons"):
+def as_contours(polygons: object, name: str = "polygons") -> Contours:
     """``polygons`` as :class:`Contours`, or an error naming it."""
     if isinstance(polygons, (list, tuple)):
         if len(polygons) == 0:
@@ -137,7 +137,7 @@ def as_contours(polygons, name="polygons"):
     return Contours(xy, np.array([0]), np.array([len(xy)]))
 
 
-def check_value(name, value):
+def check_value(name: str, value: object) -> tuple[np.ndarray, int | None]:
     """A real scalar (returns ``(array of 1, None)``) or a 1-D sequence of channel values
     (returns ``(array, channels)``)."""
     if isinstance(value, numbers.Real) and not isinstance(value, bool):
@@ -157,7 +157,7 @@ def check_value(name, value):
 _FLOAT32_MAX = float(np.finfo(np.float32).max)
 
 
-def _in_float32(name, arr):
+def _in_float32(name: str, arr: np.ndarray) -> np.ndarray:
     """``arr`` after checking that the float32 canvas can hold its values."""
     if np.abs(arr).max(initial=0.0) > _FLOAT32_MAX:
         raise InvalidArgumentError(
@@ -167,7 +167,7 @@ def _in_float32(name, arr):
     return arr
 
 
-def check_out(out, shape):
+def check_out(out: object, shape: tuple[int, ...]) -> np.ndarray | None:
     if out is None:
         return None
     if not isinstance(out, np.ndarray):
@@ -230,7 +230,7 @@ class Plan:
             for name, a in zip(names, tables, strict=True)
         }
 
-    def args(self, rows: int) -> dict[str, object]:
+    def args(self, rows: int) -> LaunchArgs:
         """The kernels' band arguments, by name: rows, band_rows, band0, nbands and the
         tables."""
         return {

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, cast
+
 import numpy as np
 
 from .._runtime.buffers import OutputBuffer, copied_buffer, new_output
-from .._runtime.context import Runtime, runtime
+from .._runtime.context import ContextArg, Runtime, runtime
 from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_choice, check_shape
 from ..errors import ArgumentTypeError
@@ -21,6 +24,9 @@ from ._shared import (
     sample_rows,
 )
 
+if TYPE_CHECKING:
+    from .._runtime.launch import LaunchArgs
+
 __all__ = ["fill_polygon"]
 
 _RULES = ("nonzero", "evenodd")
@@ -29,7 +35,9 @@ _RULES = ("nonzero", "evenodd")
 # ---- edge tables (host side, float64) ----------------------------------------------------------
 
 
-def _oriented(x0, y0, x1, y1):
+def _oriented(
+    x0: np.ndarray, y0: np.ndarray, x1: np.ndarray, y1: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Non-horizontal edges oriented top to bottom, with direction +1 (down) / -1 (up)."""
     keep = y0 != y1
     x0, y0, x1, y1 = x0[keep], y0[keep], x1[keep], y1[keep]
@@ -39,7 +47,9 @@ def _oriented(x0, y0, x1, y1):
     return xt, yt, xb, yb, np.where(down, 1, -1).astype(np.int32)
 
 
-def _binary_table(contours: Contours, rows: int, cols: int):
+def _binary_table(
+    contours: Contours, rows: int, cols: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The edges of the binary fill: (edges (E, 4) = xt, yt, xb, yb; directions; first and
     end sample rows)."""
     xt, yt, xb, yb, d = _oriented(*contours.edges())
@@ -50,7 +60,9 @@ def _binary_table(contours: Contours, rows: int, cols: int):
     return edges, d[keep], r0[keep], r1[keep]
 
 
-def _cover_table(contours: Contours, rows: int, cols: int):
+def _cover_table(
+    contours: Contours, rows: int, cols: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The pieces of the coverage fill: (pieces (P, 4) = x0, y0, y1, slope, or xmin, y, y,
     xmax for horizontal edges; directions (0 for horizontal); first and end strips).
 
@@ -59,7 +71,7 @@ def _cover_table(contours: Contours, rows: int, cols: int):
     any point inside the canvas; pieces right of the canvas are dropped.
     """
     x0, y0, x1, y1 = contours.edges()
-    parts = []
+    parts: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
     # horizontal edges strictly inside a strip: they only join clusters
     hz = (y0 == y1) & (y0 > 0) & (y0 < rows) & (y0 != np.floor(y0))
     if hz.any():
@@ -79,8 +91,9 @@ def _cover_table(contours: Contours, rows: int, cols: int):
     keep = (yb > 0) & (yt < rows)
     xt, yt, xb, yb, d = xt[keep], yt[keep], xb[keep], yb[keep], d[keep]
 
-    def x_at(y):
-        return xt + (xb - xt) * ((y - yt) / (yb - yt))
+    def x_at(y: np.ndarray) -> np.ndarray:
+        x: np.ndarray = xt + (xb - xt) * ((y - yt) / (yb - yt))  # NumPy's operators give Any
+        return x
 
     ya, yz = np.maximum(yt, 0.0), np.minimum(yb, float(rows))
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -95,7 +108,7 @@ def _cover_table(contours: Contours, rows: int, cols: int):
         ys = np.sort(np.stack(breaks, axis=1), axis=1)
         height = yz - ya
 
-        def line_x(y):
+        def line_x(y: np.ndarray) -> np.ndarray:
             return np.where(
                 y == ya, xa, np.where(y == yz, xz, xa + (xz - xa) * ((y - ya) / height))
             )
@@ -189,7 +202,11 @@ def _cover(
             edir=copied_buffer(rt.context, dirs[plan.order]),
             evenodd=int(evenodd),
             value=value,
-            **{name: cache.scratch(name, size * plan.slots) for name, size in sizes.items()},
+            # a dict of buffers, splatted (see LaunchArgs)
+            **cast(
+                "LaunchArgs",
+                {name: cache.scratch(name, size * plan.slots) for name, size in sizes.items()},
+            ),
             **plan.args(rows),
         )
     return canvas
@@ -200,8 +217,15 @@ def _cover(
 
 @opencl_operation("fill_polygon")
 def fill_polygon(
-    shape, polygons, *, rule="nonzero", value=1.0, antialias=False, out=None, ctx=None
-):
+    shape: tuple[int, int],
+    polygons: np.typing.ArrayLike,
+    *,
+    rule: str = "nonzero",
+    value: float | Sequence[float] = 1.0,
+    antialias: bool = False,
+    out: np.ndarray | None = None,
+    ctx: ContextArg = None,
+) -> np.ndarray:
     """Fill polygons with the lecture notes' scanline ("ordered") fill, binary or anti-aliased.
 
     Parameters
@@ -249,14 +273,8 @@ def fill_polygon(
 
     Notes
     -----
-    Kernels ``scanline_fill_spans`` and ``scanline_cover_spans`` in
-    ``kernels/raster/scanline.cl``: the lecture notes' "ordered fill" (docs/lectures.md,
-    Filling, steps 1-9) in parallel form: the edge table is built on the host, sorted by Y,
-    without horizontal edges (step 6); the rows are cut into bands, and one work-item per
-    band runs that loop over its rows with an active edge table (edges join on the row they
-    start and leave on the row they end, steps 4-5 and 9), so each row only touches the
-    edges that cross it; it sorts the row's crossings (insertion sort on the previous row's
-    order) and fills the spans (step 7). Binary crossings sit at
+    The lecture notes' "ordered fill" (docs/lectures.md, Filling, steps 1-9), run on bands
+    of rows in parallel: each row touches only the edges that cross it. Binary crossings sit at
     ``x = (xt (yb - y) + xb (y - yt)) / (yb - yt)`` for the row's sample ``y = r + 0.5``
     and cover the pixels from ``ceil(x - 0.5)``; for vertices on a moderate binary grid
     (integers, halves, ... 1/256ths below 2^16) that quotient is the exact crossing rounded

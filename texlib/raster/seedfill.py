@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import numbers
+from collections.abc import Sequence
 
 import numpy as np
 import pyopencl as cl
 
 from .._runtime.buffers import OutputBuffer, copied_buffer, new_output
-from .._runtime.context import runtime
+from .._runtime.context import ContextArg, runtime
 from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_choice, check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
@@ -32,7 +33,9 @@ _PIXEL_TYPES = {
 }
 
 
-def _channel_values(name, value, channels, dtype, *, representable):
+def _channel_values(
+    name: str, value: object, channels: int, dtype: np.dtype, *, representable: bool
+) -> np.ndarray:
     """``value`` (a number or one per channel) as a float64 array of ``channels``."""
     if isinstance(value, numbers.Real) and not isinstance(value, bool):
         arr = np.full(channels, check_real(name, value))
@@ -57,7 +60,16 @@ def _channel_values(name, value, channels, dtype, *, representable):
 
 
 @opencl_operation("seed_fill")
-def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.0, ctx=None):
+def seed_fill(
+    image: np.typing.ArrayLike,
+    seed: tuple[int, int],
+    value: float | Sequence[float],
+    *,
+    connectivity: int = 4,
+    boundary: float | Sequence[float] | None = None,
+    tolerance: float | None = 0.0,
+    ctx: ContextArg = None,
+) -> np.ndarray:
     """Fill the region connected to a seed pixel (the lecture notes' "fill from a starting point").
 
     Parameters
@@ -105,11 +117,9 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
 
     Notes
     -----
-    Kernels in ``kernels/raster/seedfill.cl`` (docs/lectures.md, Seed fill): connected-component
-    labelling of the pixels the fill may enter, in three passes whatever the region's shape
-    (runs along each row; a lock-free union-find of the runs that touch across rows; the
-    seed's component painted), so a spiral or a maze costs no more passes than a square
-    (a flag propagated one pixel per pass would need as many passes as the region is long).
+    The region is found by connected-component labelling of the pixels the fill may enter
+    (docs/lectures.md, Seed fill), in a fixed number of passes whatever its shape: a spiral
+    or a maze costs no more passes than a square.
     Interior-defined results equal ``skimage.segmentation.flood_fill`` with
     ``connectivity=1`` (4) or ``2`` (8) and the same tolerance on single-channel images
     (float bounds ``seed -+ tolerance`` are rounded to the image's float type, as there;
@@ -149,12 +159,12 @@ def seed_fill(image, seed, value, *, connectivity=4, boundary=None, tolerance=0.
         r, c = seed
     except (TypeError, ValueError):
         raise ArgumentTypeError(f"seed must be a pair (row, col), got {seed!r}") from None
-    for label, v, n in (("seed[0] (row)", r, rows), ("seed[1] (col)", c, cols)):
+    for name, v, n in (("seed[0] (row)", r, rows), ("seed[1] (col)", c, cols)):
         if isinstance(v, bool) or not isinstance(v, numbers.Integral):
-            raise ArgumentTypeError(f"{label} must be an integer, got {type(v).__name__} {v!r}")
+            raise ArgumentTypeError(f"{name} must be an integer, got {type(v).__name__} {v!r}")
         if not 0 <= v < n:
             raise InvalidArgumentError(
-                f"{label} must be in [0, {n - 1}] (the seed must be inside the image), got {v!r}"
+                f"{name} must be in [0, {n - 1}] (the seed must be inside the image), got {v!r}"
             )
     r, c = int(r), int(c)
     check_choice("connectivity", connectivity, (4, 8))

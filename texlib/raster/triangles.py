@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._runtime.buffers import OutputBuffer, copied_buffer, new_output
-from .._runtime.context import Runtime, runtime
+from .._runtime.context import ContextArg, Runtime, runtime
 from .._runtime.memory import opencl_operation
 from .._runtime.validate import check_shape
 from ..errors import ArgumentTypeError, InvalidArgumentError
@@ -23,7 +23,15 @@ __all__ = ["fill_triangles"]
 
 
 @opencl_operation("fill_triangles")
-def fill_triangles(shape, vertices, triangles, values, *, out=None, ctx=None):
+def fill_triangles(
+    shape: tuple[int, int],
+    vertices: np.typing.ArrayLike,
+    triangles: np.typing.ArrayLike,
+    values: np.typing.ArrayLike,
+    *,
+    out: np.ndarray | None = None,
+    ctx: ContextArg = None,
+) -> np.ndarray:
     """Fill triangles with per-vertex values, interpolated by Gouraud's scheme.
 
     Parameters
@@ -60,15 +68,13 @@ def fill_triangles(shape, vertices, triangles, values, *, out=None, ctx=None):
 
     Notes
     -----
-    Kernel ``triangle_gouraud_spans`` in ``kernels/raster/triangles.cl``: the lecture notes'
-    scanline fill with their Gouraud interpolation (docs/lectures.md, Filling and Gouraud
-    shading), values interpolated
-    along each edge at the row's crossing and then along the span, which over a triangle is
-    the barycentric interpolation of the vertex values. A pixel belongs to a triangle when
-    its centre does under the top-left rule of :func:`fill_polygon` (the same crossings), so
-    triangles sharing an edge own every pixel once and a mesh has no gaps or double cover;
-    where triangles overlap, the later one (larger index) wins. Geometry and interpolation
-    in double where the device has fp64.
+    The lecture notes' scanline fill with their Gouraud interpolation (docs/lectures.md, Filling
+    and Gouraud shading), values interpolated along each edge at the row's crossing and then
+    along the span, which over a triangle is the barycentric interpolation of the vertex values.
+    A pixel belongs to a triangle when its centre does under the top-left rule of
+    :func:`fill_polygon` (the same crossings), so triangles sharing an edge own every pixel once
+    and a mesh has no gaps or double cover; where triangles overlap, the later one (larger
+    index) wins. Geometry and interpolation in double where the device has fp64.
 
     Examples
     --------

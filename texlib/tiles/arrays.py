@@ -15,8 +15,9 @@ Dask's periodic boundary), so results equal the whole-image filter.
 from __future__ import annotations
 
 import pickle
-from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING, Any
+from collections.abc import Callable, Iterable, Sequence
+from types import ModuleType
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -37,7 +38,7 @@ __all__ = ["field_to_dask", "filter_dask", "is_dask_array"]
 MAX_VIRTUAL_SIDE = 1 << 40
 
 
-def _dask():
+def _dask() -> ModuleType:
     try:
         import dask.array as da
     except ImportError:  # pragma: no cover - the tiles extra is part of the test extras
@@ -48,7 +49,7 @@ def _dask():
 
 
 def _render_block(
-    block_info: dict | None = None,
+    block_info: dict[int | None, dict[str, Any]] | None = None,
     *,
     field: Field,
     shape: tuple[int, int],
@@ -56,7 +57,9 @@ def _render_block(
     out_dtype: np.dtype,
     precision: str,
 ) -> np.ndarray:
-    (r0, r1), (c0, c1) = block_info[None]["array-location"][:2]
+    # Dask passes block_info to a function that takes it (the default is for its signature)
+    location = cast("dict[int | None, dict[str, Any]]", block_info)[None]["array-location"]
+    (r0, r1), (c0, c1) = location[:2]
     return render_window(
         field, shape, (r0, r1, c0, c1), region=region, dtype=out_dtype, precision=precision
     )
@@ -66,7 +69,8 @@ def _check_chunks(chunks: object) -> tuple[int, int]:
     if isinstance(chunks, (int, np.integer)) and not isinstance(chunks, bool):
         chunks = (chunks, chunks)
     try:
-        pair = tuple(chunks)  # type: ignore[arg-type]
+        # tuple() raises the TypeError handled below for anything not iterable
+        pair = tuple(cast("Iterable[object]", chunks))
     except TypeError:
         raise ArgumentTypeError(
             f"chunks must be an int or (rows, cols), got {type(chunks).__name__}"
@@ -106,11 +110,13 @@ def field_to_dask(
     from dask.array.core import normalize_chunks
     from dask.base import tokenize
 
-    blocks = normalize_chunks((chunk_rows, chunk_cols), (rows, cols))
+    # normalize_chunks and the Array methods used here are unannotated in Dask
+    blocks = normalize_chunks((chunk_rows, chunk_cols), (rows, cols))  # type: ignore[no-untyped-call]
     if field.channels > 1:
         blocks = (*blocks, (field.channels,))
     token = tokenize(pickle.dumps(field), rows, cols, region, str(dtype), precision, blocks)
-    return da.map_blocks(
+    # da is the module _dask() returns, whose functions are Any to mypy
+    return da.map_blocks(  # type: ignore[no-any-return]
         _render_block,
         name=f"texlib-render-{token}",
         chunks=blocks,
@@ -141,7 +147,8 @@ def filter_dask(
             f"image must be (rows, cols) or (rows, cols, channels), got shape {image.shape}"
         )
     if image.ndim == 3 and len(image.chunks[2]) > 1:
-        image = image.rechunk({2: -1})  # channels are filtered together
+        # channels are filtered together (rechunk, map_overlap: unannotated in Dask)
+        image = image.rechunk({2: -1})  # type: ignore[no-untyped-call]
     dy, dx = depth
     # a block must hold the halo it lends to its neighbours
     small = [
@@ -150,10 +157,12 @@ def filter_dask(
         if d and min(image.chunks[axis]) < d and len(image.chunks[axis]) > 1
     ]
     if small:
-        image = image.rechunk({axis: max(max(image.chunks[axis]), depth[axis]) for axis in small})
+        image = image.rechunk(  # type: ignore[no-untyped-call]
+            {axis: max(max(image.chunks[axis]), depth[axis]) for axis in small}
+        )
     axes_depth = {0: dy, 1: dx} if image.ndim == 2 else {0: dy, 1: dx, 2: 0}
     boundary = "periodic" if mode == "wrap" else "none"
-    return image.map_overlap(
+    return image.map_overlap(  # type: ignore[no-untyped-call, no-any-return]
         lambda block: func(block, mode=mode, **kwargs),
         depth=axes_depth,
         boundary=boundary,

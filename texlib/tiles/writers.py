@@ -29,7 +29,7 @@ import shutil
 import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -40,6 +40,10 @@ from ..graph.field import Field
 from ..graph.grid import check_region
 from ..graph.render import render_window
 from ..image.resample import mip_footprints, mip_rows, mip_shape
+
+if TYPE_CHECKING:
+    from typing_extensions import Buffer
+    from zarr.types import AnyArray
 
 __all__ = ["write_tiled"]
 
@@ -61,12 +65,25 @@ class _Source:
     """Bands of rows of what is written; ``rows``: the band height it reads best in (a Dask
     array's chunk rows, so no chunk is computed twice), or 0 for any."""
 
-    def __init__(self, read: Callable[[int, int], np.ndarray], shape, channels, dtype, rows=0):
+    def __init__(
+        self,
+        read: Callable[[int, int], np.ndarray],
+        shape: tuple[int, int],
+        channels: int,
+        dtype: np.dtype,
+        rows: int = 0,
+    ) -> None:
         self.read, self.shape, self.channels, self.dtype = read, shape, channels, dtype
         self.rows = rows
 
 
-def _source(source, shape, region, precision, dtype) -> _Source:
+def _source(
+    source: Any,
+    shape: tuple[int, int] | None,
+    region: tuple[float, float, float, float] | None,
+    precision: str,
+    dtype: np.typing.DTypeLike | None,
+) -> _Source:
     if isinstance(source, Field):
         if shape is None:
             raise InvalidArgumentError("shape is required when source is a Field")
@@ -92,7 +109,8 @@ def _source(source, shape, region, precision, dtype) -> _Source:
     if shape is not None or region is not None:
         raise InvalidArgumentError("shape and region apply to Field sources only")
     if is_dask_array(source):
-        array = source
+        # a Dask or a NumPy array, used through what both have (Dask's methods are untyped)
+        array: Any = source
         read = lambda r0, r1: np.asarray(array[r0:r1].compute())  # noqa: E731
     elif isinstance(source, np.ndarray):
         array = source
@@ -113,7 +131,9 @@ def _source(source, shape, region, precision, dtype) -> _Source:
     return _Source(read, tuple(array.shape[:2]), channels, np.dtype(array.dtype), rows)
 
 
-def _stored_dtype(suffix: str, source_dtype: np.dtype, dtype) -> np.dtype:
+def _stored_dtype(
+    suffix: str, source_dtype: np.dtype, dtype: np.typing.DTypeLike | None
+) -> np.dtype:
     allowed = _STORED[suffix]
     if dtype is None:
         wanted = source_dtype.type
@@ -142,7 +162,9 @@ def _convert(band: np.ndarray, stored: np.dtype) -> np.ndarray:
 class _OiioSink:
     """A tiled OpenImageIO file, its levels appended in order."""
 
-    def __init__(self, final: Path, tmp: Path, tile: int, compression: str | None, pyramid):
+    def __init__(
+        self, final: Path, tmp: Path, tile: int, compression: str | None, pyramid: bool
+    ) -> None:
         import OpenImageIO as oiio  # noqa: N813
 
         self.oiio, self.tmp, self.tile, self.compression = oiio, tmp, tile, compression
@@ -153,7 +175,8 @@ class _OiioSink:
         self.pyramid = pyramid
         self.levels = 0
 
-    def begin(self, shape, channels, dtype) -> None:
+    def begin(self, shape: tuple[int, int], channels: int, dtype: np.dtype) -> None:
+        assert self.out is not None  # open from __init__ until close()
         spec = self.oiio.ImageSpec(shape[1], shape[0], channels, _OIIO_TYPE[dtype.type])
         spec.tile_width = spec.tile_height = self.tile
         spec.attribute("oiio:UnassociatedAlpha", 1)
@@ -174,8 +197,10 @@ class _OiioSink:
         self.levels += 1
 
     def write(self, r0: int, band: np.ndarray) -> None:
+        assert self.out is not None  # open from __init__ until close()
         pixels = band.reshape(band.shape[0], band.shape[1], -1)
-        if memoryview(pixels).format[0] in "@=<>!":
+        # NumPy's stubs give ndarray the buffer protocol (__buffer__) only from Python 3.12
+        if memoryview(cast("Buffer", pixels)).format[0] in "@=<>!":
             # a view of an array Dask's distributed protocol rebuilt exports "=f": OpenImageIO
             # takes only plain formats ("f"), which a copy has
             pixels = pixels.copy()
@@ -185,6 +210,7 @@ class _OiioSink:
             raise FileError(f"OpenImageIO could not write tiles at row {r0}: {message}")
 
     def close(self) -> None:
+        assert self.out is not None  # open from __init__ until close()
         ok = self.out.close()
         message = self.out.geterror()
         # OpenEXR finishes a MIP-mapped file (its last levels) only when the output object
@@ -216,16 +242,16 @@ class _OiioSink:
 class _ZarrSink:
     """A Zarr group of one array per level."""
 
-    def __init__(self, tmp: Path, tile: int, compression: str | None):
+    def __init__(self, tmp: Path, tile: int, compression: str | None) -> None:
         import zarr
 
         self.zarr, self.tmp, self.tile = zarr, tmp, tile
         self.compression = compression
         self.group = zarr.open_group(str(tmp), mode="w")
         self.levels = 0
-        self.array = None
+        self.array: AnyArray | None = None
 
-    def begin(self, shape, channels, dtype) -> None:
+    def begin(self, shape: tuple[int, int], channels: int, dtype: np.dtype) -> None:
         full = shape if channels == 1 else (*shape, channels)
         chunks = (self.tile, self.tile) if channels == 1 else (self.tile, self.tile, channels)
         kwargs: dict[str, Any] = {}
@@ -237,15 +263,16 @@ class _ZarrSink:
         self.levels += 1
 
     def write(self, r0: int, band: np.ndarray) -> None:
+        assert self.array is not None  # created by begin()
         self.array[r0 : r0 + band.shape[0]] = band
 
     def close(self) -> None:
         datasets = [{"path": str(k), "scale": 2**k} for k in range(self.levels)]
         self.group.attrs["multiscales"] = [{"version": "texlib-1", "datasets": datasets}]
 
-    def read_back(self, level: int, r0: int, r1: int):
+    def read_back(self, level: int, r0: int, r1: int) -> tuple[tuple[int, ...], np.ndarray]:
         group = self.zarr.open_group(str(self.tmp), mode="r")
-        array = group[str(level)]
+        array = cast("AnyArray", group[str(level)])  # the group holds begin()'s arrays
         return tuple(array.shape[:2]), np.asarray(array[r0:r1])
 
 
@@ -256,7 +283,9 @@ class _RawLevel:
     """A level's rows in a raw temporary file, appended in order and read back in bands
     with plain reads (not mapped, so they never count as resident memory)."""
 
-    def __init__(self, folder: Path, shape, channels, dtype):
+    def __init__(
+        self, folder: Path, shape: tuple[int, int], channels: int, dtype: np.dtype
+    ) -> None:
         self.shape, self.channels, self.dtype = shape, channels, dtype
         self.row = shape[1] * channels
         self.path = folder / f".texlib-level-{secrets.token_hex(6)}.raw"
@@ -283,7 +312,7 @@ class _RawLevel:
 class _Reducer:
     """Turns the rows of a level, arriving in bands, into the rows of the level below."""
 
-    def __init__(self, in_shape, sink: _RawLevel):
+    def __init__(self, in_shape: tuple[int, int], sink: _RawLevel) -> None:
         self.in_shape, self.sink = in_shape, sink
         self.out_rows = mip_shape(in_shape)[0]
         self.first, self.end = mip_footprints(in_shape)  # rows each output row reads
@@ -314,7 +343,9 @@ class _Reducer:
 # ---- the writer ----------------------------------------------------------------------------
 
 
-def _progress_printer(enabled) -> Callable[[int, int], None]:
+def _progress_printer(
+    enabled: bool | Callable[[int, int], None] | None,
+) -> Callable[[int, int], None]:
     if callable(enabled):
         return enabled
     if enabled is None:
@@ -355,7 +386,7 @@ def write_tiled(
     tile: int = 512,
     pyramid: bool = False,
     compression: str | None = None,
-    dtype: np.typing.DTypeLike = None,
+    dtype: np.typing.DTypeLike | None = None,
     precision: str = "float32",
     progress: bool | Callable[[int, int], None] | None = None,
 ) -> Path:
@@ -472,6 +503,9 @@ def write_tiled(
                 pending = writer.submit(_put, sink, reducer, r0, band)
                 done += r1 - r0
                 show(done, total)
+            # every level has at least one band
+            assert pending is not None
+            assert band is not None
             pending.result()
             pending = None
             last_bands.append((level[0] - band.shape[0], band))
@@ -495,7 +529,7 @@ def write_tiled(
     return path
 
 
-def _put(sink, reducer: _Reducer | None, r0: int, band: np.ndarray) -> None:
+def _put(sink: _OiioSink | _ZarrSink, reducer: _Reducer | None, r0: int, band: np.ndarray) -> None:
     """Write a band and feed it to the next level (in the writer thread, in band order)."""
     sink.write(r0, band)
     if reducer is not None:
