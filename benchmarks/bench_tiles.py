@@ -67,7 +67,12 @@ def in_memory(side: int, repeats: int) -> dict[str, float]:
         # of a persisted graph, so repeating one would time nothing
         return material(seed=next(seeds)).to_dask(shape, chunks=CHUNK)
 
-    times = {"whole render": median_time(lambda: field.render(shape, out=out), repeats=repeats)}
+    times = {
+        "whole render into a reused array": median_time(
+            lambda: field.render(shape, out=out), repeats=repeats
+        ),
+        "whole render into a new array": median_time(lambda: field.render(shape), repeats=repeats),
+    }
     for threads in (1, 2):
         with dask.config.set(scheduler="threads", num_workers=threads):
             times[f"dask, {threads} thread(s)"] = median_time(lazy.compute, repeats=repeats)
@@ -138,7 +143,9 @@ def streamed(side: int, how: str, folder: Path) -> dict[str, float]:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sizes", default="8192,32768,65536", help="sides streamed to disk")
+    parser.add_argument(
+        "--sizes", default="8192,32768,65536", help="sides streamed to disk ('' for none)"
+    )
     parser.add_argument("--memory-side", type=int, default=8192, help="side rendered in memory")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument(
@@ -153,11 +160,11 @@ def main(argv: list[str] | None = None) -> int:
         "",
         f"In memory, {side}^2 (median of {args.repeats}):",
         "",
-        "| how | Msamples/s | time against one whole render |",
+        "| how | Msamples/s | time against one whole render into a new array |",
         "|---|---:|---:|",
     ]
     times = in_memory(side, args.repeats)
-    base = times["whole render"]
+    base = times["whole render into a new array"]  # what compute() returns: a new array
     for how, seconds in times.items():
         lines.append(f"| {how} | {side * side / seconds / 1e6:.1f} | {seconds / base:.2f} |")
     lines += [
@@ -170,7 +177,7 @@ def main(argv: list[str] | None = None) -> int:
         "|---:|---|---:|---:|---:|---:|---:|",
     ]
     with tempfile.TemporaryDirectory() as folder:
-        for stream_side in (int(s) for s in args.sizes.split(",")):
+        for stream_side in (int(s) for s in args.sizes.split(",") if s):
             for how in ("field", "cluster") if stream_side <= args.cluster_max else ("field",):
                 r = streamed(stream_side, how, Path(folder))
                 rate = stream_side * stream_side / r["seconds"] / 1e6
