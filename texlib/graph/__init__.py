@@ -14,11 +14,15 @@ from .ops import (
     maximum,
     minimum,
     mix,
+    select,
     sin,
     smoothstep,
+    split,
     sqrt,
     stack,
+    step,
     tan,
+    where,
 )
 from .precompile import precompile
 from .render import show_source
@@ -41,10 +45,14 @@ __all__ = [
     "minimum",
     "mix",
     "precompile",
+    "select",
     "show_source",
     "sin",
     "smoothstep",
+    "split",
     "sqrt",
     "stack",
+    "step",
     "tan",
+    "where",
 ]

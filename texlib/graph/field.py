@@ -31,7 +31,7 @@ Every node derives from :class:`Field` and declares, instead of being probed:
 from __future__ import annotations
 
 import enum
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -161,6 +161,27 @@ class Field:
 
     def __rpow__(self, other: object) -> Field:
         return ops.binary("pow", other, self)
+
+    # comparisons give 0/1 masks (fields, not booleans: a Field has no truth value)
+    def __lt__(self, other: object) -> Field:
+        return ops.binary("lt", self, other)
+
+    def __le__(self, other: object) -> Field:
+        return ops.binary("le", self, other)
+
+    def __gt__(self, other: object) -> Field:
+        return ops.binary("gt", self, other)
+
+    def __ge__(self, other: object) -> Field:
+        return ops.binary("ge", self, other)
+
+    def __getitem__(self, index: int | slice) -> Field:
+        """One channel (``rgb[0]``, ``rgb[-1]``) or several (``rgba[:3]``)."""
+        return ops.channel(self, index)
+
+    def __iter__(self) -> Iterator[Field]:
+        """The channels, one by one (``r, g, b = rgb``)."""
+        return iter(ops.split(self))
 
     def __neg__(self) -> Field:
         return ops.Op("neg", (self,))

@@ -1,14 +1,16 @@
 """Element-wise nodes of the field graph and the functions that build them.
 
-Coordinates, numbers, arithmetic (``+ - * / **``, ``abs``) and the element-wise functions
-(``sin cos tan floor fract sqrt exp log minimum maximum clamp mix smoothstep``), and
-``stack`` for multi-channel fields. Each node keeps the precision its operands allow: exact
-arithmetic on coordinates stays in coordinate precision (double on fp64 devices), so a
-generator fed ``at=(x + 1e8, y)`` keeps every bit.
+Coordinates, numbers and colours, arithmetic (``+ - * / **``, ``abs``), comparisons
+(``< <= > >=``, giving 0/1 masks), the element-wise functions (``sin cos tan floor fract
+sqrt exp log minimum maximum clamp mix smoothstep step select``), and ``stack``, channel
+access (``rgb[0]``, ``rgb[1:3]``) and ``split`` for multi-channel fields. Each node keeps
+the precision its operands allow: exact arithmetic on coordinates stays in coordinate
+precision (double on fp64 devices), so a generator fed ``at=(x + 1e8, y)`` keeps every bit.
 """
 
 from __future__ import annotations
 
+import builtins
 import numbers
 from collections.abc import Sequence
 from types import NotImplementedType
@@ -19,13 +21,16 @@ from .codegen import Emitter, Val
 from .field import Arity, Field, Packed, Refs
 
 __all__ = [
+    "Channels",
     "Const",
     "Coord",
     "Op",
+    "PowInt",
     "Stack",
     "abs",
     "as_field",
     "binary",
+    "channel",
     "clamp",
     "coords",
     "cos",
@@ -36,11 +41,15 @@ __all__ = [
     "maximum",
     "minimum",
     "mix",
+    "select",
     "sin",
     "smoothstep",
+    "split",
     "sqrt",
     "stack",
+    "step",
     "tan",
+    "where",
 ]
 
 
@@ -49,12 +58,41 @@ def _is_number(value: object) -> TypeGuard[numbers.Real]:
 
 
 def as_field(value: object, name: str = "value") -> Field:
-    """Return ``value`` as a Field (numbers become constants); TypeError otherwise."""
+    """Return ``value`` as a Field: numbers become constants, colours (a hex string or a
+    tuple of 2-4 numbers) constant multi-channel fields; TypeError otherwise."""
     if isinstance(value, Field):
         return value
     if _is_number(value):
         return Const(float(value))
-    raise ArgumentTypeError(f"{name} must be a Field or a real number, got {type(value).__name__}")
+    channels = _colour(value, name)
+    if channels is not None:
+        return Stack([Const(c) for c in channels])
+    raise ArgumentTypeError(
+        f"{name} must be a Field or a real number (or a colour: '#rrggbb' or a tuple of 2-4 "
+        f"numbers), got {type(value).__name__} {value!r}"
+    )
+
+
+def _colour(value: object, name: str) -> tuple[float, ...] | None:
+    """The channels of a colour: ``"#rgb"``, ``"#rrggbb"`` or ``"#rrggbbaa"`` (each byte
+    over 255, as written: no colour-space conversion), or a tuple or list of 2-4 numbers;
+    None when ``value`` is neither."""
+    if isinstance(value, str) and value.startswith("#"):
+        digits = value[1:]
+        if len(digits) == 3:  # "#rgb": each digit doubled
+            digits = "".join(d * 2 for d in digits)
+        if len(digits) not in (6, 8) or not set(digits) <= set("0123456789abcdefABCDEF"):
+            raise InvalidArgumentError(
+                f"{name}: a colour string must be '#rgb', '#rrggbb' or '#rrggbbaa', got {value!r}"
+            )
+        return tuple(int(digits[i : i + 2], 16) / 255.0 for i in range(0, len(digits), 2))
+    if isinstance(value, (tuple, list)) and value and all(_is_number(v) for v in value):
+        if not 2 <= len(value) <= 4:
+            raise InvalidArgumentError(
+                f"{name}: a colour tuple needs 2-4 channels, got {len(value)}"
+            )
+        return tuple(float(v) for v in value)
+    return None
 
 
 class Coord(Field):
@@ -114,8 +152,26 @@ _OPS = {
     "log": ("TL_LOG({0})", "real"),
     "mix": ("({0} + ({1} - {0}) * {2})", "real"),
     "smoothstep": ("tl_smoothstep({0}, {1}, {2})", "real"),
+    # masks: 1 where the comparison holds, else 0 (NaN compares false); {T} is the result type
+    "lt": ("TL_SELECT(({T})0, ({T})1, {0} < {1})", "exact"),
+    "le": ("TL_SELECT(({T})0, ({T})1, {0} <= {1})", "exact"),
+    "gt": ("TL_SELECT(({T})0, ({T})1, {0} > {1})", "exact"),
+    "ge": ("TL_SELECT(({T})0, ({T})1, {0} >= {1})", "exact"),
+    "step": ("TL_SELECT(({T})0, ({T})1, {1} >= {0})", "exact"),
+    "select": ("TL_SELECT({2}, {1}, {0} != ({T})0)", "exact"),
 }
-_SYMBOLS = {"add": "+", "sub": "-", "mul": "*", "div": "/", "pow": "**"}
+_SYMBOLS = {
+    "add": "+",
+    "sub": "-",
+    "mul": "*",
+    "div": "/",
+    "pow": "**",
+    "lt": "<",
+    "le": "<=",
+    "gt": ">",
+    "ge": ">=",
+}
+_CTYPES = {"num": "coord_t", "coord": "coordv", "real": "realv"}
 
 
 def _broadcast_channels(op: str, fields: Sequence[Field], names: Sequence[str]) -> int:
@@ -149,7 +205,7 @@ class Op(Field):
         exprs = []
         for k in range(self.channels):
             operands = [em.as_vector(a.kind, kind, a.exprs[k % a.channels]) for a in inputs]
-            exprs.append(em.declare(kind, template.format(*operands)))
+            exprs.append(em.declare(kind, template.format(*operands, T=_CTYPES[kind])))
         return Val(kind, tuple(exprs))
 
     def describe(self) -> str:
@@ -177,16 +233,149 @@ class Stack(Field):
         return f"stack({', '.join(c.describe() for c in self.inputs)})"
 
 
+class Channels(Field):
+    """Some channels of a field, in a given order (``rgb[0]``, ``rgb[1:3]``, ``split``)."""
+
+    def __init__(self, field: Field, indices: Sequence[int]) -> None:
+        self.inputs = (field,)
+        self.indices = tuple(indices)
+        self.channels = len(self.indices)
+
+    def key(self) -> tuple[object, ...]:
+        return ("channels", self.indices)
+
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
+        (value,) = inputs
+        return Val(value.kind, tuple(value.exprs[i] for i in self.indices))
+
+    def describe(self) -> str:
+        picked = self.indices[0] if len(self.indices) == 1 else list(self.indices)
+        return f"{self.inputs[0].describe()}[{picked}]"
+
+
+class PowInt(Field):
+    """``a ** n`` for a small integer ``n``, as multiplications (repeated squaring): exact
+    where the products are, and far cheaper than ``pow``. ``n`` is part of the program."""
+
+    LIMIT = 16
+
+    def __init__(self, base: Field, exponent: int) -> None:
+        self.inputs = (base,)
+        self.exponent = int(exponent)
+        self.channels = base.channels
+
+    def key(self) -> tuple[object, ...]:
+        return ("powi", self.exponent)
+
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
+        (value,) = inputs
+        kind = value.kind
+        exprs = []
+        for expr in value.exprs:
+            result, square, n = "", expr, builtins.abs(self.exponent)
+            while n:
+                if n & 1:
+                    result = square if not result else em.declare(kind, f"({result} * {square})")
+                n >>= 1
+                if n:
+                    square = em.declare(kind, f"({square} * {square})")
+            if not result:  # n = 0: one
+                result = em.declare(kind, f"(({_CTYPES[kind]})1)")
+            if self.exponent < 0:
+                result = em.declare(kind, f"((({_CTYPES[kind]})1) / {result})")
+            exprs.append(result)
+        return Val(kind, tuple(exprs))
+
+    def describe(self) -> str:
+        return f"({self.inputs[0].describe()} ** {self.exponent})"
+
+
+def _field_like(value: object) -> bool:
+    return isinstance(value, (Field, str, tuple, list)) or _is_number(value)
+
+
 def binary(op: str, a: object, b: object) -> Field | NotImplementedType:
-    """``a op b`` for Field operators (``NotImplemented`` when an operand is not a field or
-    a number, so Python tries the other operand)."""
-    if not (isinstance(a, Field) or _is_number(a)) or not (isinstance(b, Field) or _is_number(b)):
+    """``a op b`` for Field operators (``NotImplemented`` when an operand is not a field, a
+    number or a colour, so Python tries the other operand). ``** n`` with a small integer
+    ``n`` becomes multiplications; other exponents stay kernel arguments."""
+    if not _field_like(a) or not _field_like(b):
         # mypy types NotImplemented as Any outside the operator methods themselves
         return NotImplemented  # type: ignore[no-any-return]
-    return Op(op, (as_field(a), as_field(b)), names=("left operand", "right operand"))
+    left, right = as_field(a, "left operand"), as_field(b, "right operand")
+    if (
+        op == "pow"
+        and _is_number(b)
+        and float(b).is_integer()
+        and builtins.abs(float(b)) <= PowInt.LIMIT
+    ):
+        return PowInt(left, int(float(b)))
+    return Op(op, (left, right), names=("left operand", "right operand"))
+
+
+def channel(field: Field, index: object) -> Field:
+    """``field[index]``: one channel (an int, negative from the end) or several (a slice)."""
+    count = field.channels
+    if isinstance(index, slice):
+        picked = list(range(count))[index]
+        if not picked:
+            raise InvalidArgumentError(f"the slice {index!r} selects none of {count} channels")
+        return field if picked == list(range(count)) else Channels(field, picked)
+    if isinstance(index, bool) or not isinstance(index, (int, numbers.Integral)):
+        raise ArgumentTypeError(
+            f"a channel index must be an int or a slice, got {type(index).__name__}"
+        )
+    if not -count <= int(index) < count:
+        raise IndexError(f"channel {index} of a {count}-channel field")
+    return field if count == 1 else Channels(field, [int(index) % count])
+
+
+def split(field: Field) -> tuple[Field, ...]:
+    """The channels of ``field`` as 1-channel fields (``r, g, b = tl.split(rgb)``).
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> x, y = tl.coords()
+    >>> r, g = tl.split(tl.stack(x, 1 - x))
+    >>> (r + g).render((1, 4)).tolist()
+    [[1.0, 1.0, 1.0, 1.0]]
+    """
+    field = as_field(field, "field")
+    return tuple(channel(field, i) for i in range(field.channels))
+
+
+def step(edge: Field | float, a: Field | float) -> Field:
+    """1 where ``a >= edge``, else 0 (NaN gives 0), element-wise.
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> x, _ = tl.coords()
+    >>> tl.step(0.5, x).render((1, 4)).tolist()
+    [[0.0, 0.0, 1.0, 1.0]]
+    """
+    return _function("step", edge, a, names=("edge", "a"))
+
+
+def select(mask: Field | float, a: object, b: object) -> Field:
+    """``a`` where ``mask`` is non-zero (NaN counts as non-zero, as in ``numpy.where``),
+    else ``b``, element-wise; ``a`` and ``b`` may be fields, numbers or colours.
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> x, _ = tl.coords()
+    >>> tl.select(x < 0.5, "#ff0000", (0, 0, 1)).render((1, 2)).tolist()
+    [[[1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]]
+    """
+    return _function("select", mask, a, b, names=("mask", "a", "b"))
+
+
+where = select
 
 
 def _function(op: str, *args: object, names: Sequence[str]) -> Field:
+    """An element-wise node of ``args`` (fields, numbers or colours)."""
     fields = [as_field(a, n) for a, n in zip(args, names, strict=True)]
     return Op(op, fields, names=names)
 
