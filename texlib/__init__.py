@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from . import filters, io, raster, resample
 from ._runtime.context import clear_caches
+from .colour import blend, linear_to_srgb, ramp, srgb_to_linear
 from .errors import (
     AllocationError,
     ArgumentTypeError,
@@ -93,6 +94,7 @@ __all__ = [
     "MissingFileError",
     "TexlibError",
     "bands",
+    "blend",
     "box",
     "clamp",
     "clear_caches",
@@ -108,6 +110,7 @@ __all__ = [
     "gaussian",
     "io",
     "laplacian",
+    "linear_to_srgb",
     "log",
     "marble",
     "maximum",
@@ -118,6 +121,7 @@ __all__ = [
     "perlin",
     "planar_uv",
     "precompile",
+    "ramp",
     "raster",
     "resample",
     "resize_bilinear",
@@ -132,6 +136,7 @@ __all__ = [
     "sobel",
     "split",
     "sqrt",
+    "srgb_to_linear",
     "stack",
     "step",
     "tan",

@@ -1,0 +1,143 @@
+"""Colour: blend modes, gradient maps and the sRGB transfer functions against NumPy."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import texlib as tl
+from texlib.graph.grid import axis_grid
+
+SHAPE = (16, 48)
+ATOL = 2e-6
+
+
+def _x(shape=SHAPE):
+    return np.broadcast_to(axis_grid(0.0, 1.0, shape[1]).positions(shape[1]), shape)
+
+
+def _unit_noise(seed):
+    return tl.perlin(scale=4, seed=seed) * 0.5 + 0.5
+
+
+def _soft_light(a, b):
+    d = np.where(a <= 0.25, ((16 * a - 12) * a + 4) * a, np.sqrt(np.maximum(a, 0)))
+    return np.where(b <= 0.5, a - (1 - 2 * b) * a * (1 - a), a + (2 * b - 1) * (d - a))
+
+
+REFERENCE = {
+    "normal": lambda a, b: b,
+    "add": lambda a, b: a + b,
+    "subtract": lambda a, b: a - b,
+    "multiply": lambda a, b: a * b,
+    "screen": lambda a, b: 1 - (1 - a) * (1 - b),
+    "overlay": lambda a, b: np.where(a < 0.5, 2 * a * b, 1 - 2 * (1 - a) * (1 - b)),
+    "soft light": _soft_light,
+    "max": np.maximum,
+    "min": np.minimum,
+    "divide": lambda a, b: a / b,
+    "difference": lambda a, b: np.abs(a - b),
+}
+
+
+@pytest.mark.parametrize("mode", tl.colour.BLEND_MODES)
+def test_blend_modes_equal_their_formulas_with_opacity_and_mask(mode):
+    assert set(REFERENCE) == set(tl.colour.BLEND_MODES)
+    base, layer = _unit_noise(1), _unit_noise(2) * 0.9 + 0.05  # no division by zero
+    a = base.render(SHAPE).astype(np.float64)
+    b = layer.render(SHAPE).astype(np.float64)
+    x, _ = tl.coords()
+    X = _x()
+    mask = (x > 0.3).render(SHAPE).astype(np.float64)
+    got = tl.blend(base, layer, mode, opacity=0.7, mask=x > 0.3).render(SHAPE)
+    want = a + (REFERENCE[mode](a, b) - a) * (0.7 * mask)
+    assert_allclose(got, want, rtol=1e-5, atol=ATOL)
+    full = tl.blend(base, layer, mode, opacity=x).render(SHAPE)
+    assert_allclose(full, a + (REFERENCE[mode](a, b) - a) * X, rtol=1e-5, atol=ATOL)
+
+
+def test_blend_broadcasts_a_gray_layer_over_colours_and_checks_the_mode():
+    rgb = tl.stack(_unit_noise(1), _unit_noise(2), _unit_noise(3))
+    gray = _unit_noise(4)
+    got = tl.blend(rgb, gray, "multiply").render(SHAPE)
+    assert_allclose(got, rgb.render(SHAPE) * gray.render(SHAPE)[..., None], rtol=1e-6, atol=1e-7)
+    with pytest.raises(ValueError, match="mode"):
+        tl.blend(rgb, gray, "burn")
+
+
+def _ramp_reference(t, stops, interp):
+    positions = np.array([p for p, _ in stops])
+    colours = np.array([c for _, c in stops], np.float64)
+    out = np.empty(t.shape + colours.shape[1:])
+    for idx in np.ndindex(t.shape):
+        v = t[idx]
+        if v <= positions[0]:
+            out[idx] = colours[0]
+        elif v >= positions[-1]:
+            out[idx] = colours[-1]
+        else:
+            i = np.searchsorted(positions, v, side="right") - 1
+            s = (v - positions[i]) / (positions[i + 1] - positions[i])
+            if interp == "constant":
+                out[idx] = colours[i]
+                continue
+            if interp == "ease":
+                s = s * s * (3 - 2 * s)
+            out[idx] = colours[i] + (colours[i + 1] - colours[i]) * s
+    return out
+
+
+@pytest.mark.parametrize("interp", ["linear", "ease", "constant"])
+@pytest.mark.parametrize("count", [1, 2, 5])
+def test_ramps_equal_the_piecewise_reference(interp, count):
+    rng = np.random.default_rng(count)
+    positions = np.sort(rng.uniform(0.1, 0.9, count))
+    stops = [(float(p), tuple(rng.random(3))) for p in positions]
+    t = _unit_noise(5)
+    values = t.render(SHAPE).astype(np.float64)
+    got = tl.ramp(t, stops, interp=interp).render(SHAPE)
+    want = _ramp_reference(values, stops, interp)
+    # a value within float rounding of a stop may take either side of a constant ramp
+    near = np.min(np.abs(values[..., None] - positions), axis=-1) < 1e-6
+    assert_allclose(got[~near], want[~near], rtol=0, atol=1e-5)
+
+
+def test_ramp_colours_are_kernel_arguments_and_hex_works():
+    from texlib._runtime.context import runtime
+
+    x, _ = tl.coords()
+    tl.ramp(x, [(0.0, "#000000"), (1.0, "#ffffff")]).render(SHAPE)
+    built = len(runtime().cache)
+    got = tl.ramp(x, [(0.2, "#102030"), (0.8, (0.5, 0.25, 1.0))]).render(SHAPE)
+    assert len(runtime().cache) == built  # new positions and colours: no rebuild
+    want = _ramp_reference(
+        _x(), [(0.2, (16 / 255, 32 / 255, 48 / 255)), (0.8, (0.5, 0.25, 1.0))], "linear"
+    )
+    assert_allclose(got, want, rtol=0, atol=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("stops", "error"),
+    [
+        ([], ValueError),
+        ([(0.5, "#000000"), (0.5, "#ffffff")], ValueError),
+        ([(0.0, (1, 0, 0)), (1.0, (1, 0))], ValueError),
+        ([(float("nan"), 1.0)], ValueError),
+        ([0.5], TypeError),
+        (3, TypeError),
+    ],
+)
+def test_bad_stops_are_refused_by_name(stops, error):
+    with pytest.raises(error, match="stop"):
+        tl.ramp(0.5, stops)
+
+
+def test_srgb_transfer_functions_equal_the_standard_and_invert():
+    x, _ = tl.coords()
+    c = _x().astype(np.float64)
+    want = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    assert_allclose(tl.srgb_to_linear(x).render(SHAPE), want, rtol=2e-6, atol=1e-7)
+    back = np.where(want <= 0.0031308, 12.92 * want, 1.055 * want ** (1 / 2.4) - 0.055)
+    assert_allclose(tl.linear_to_srgb(tl.srgb_to_linear(x)).render(SHAPE), back, atol=2e-6)
+    assert_allclose(back, c, atol=1e-12)
