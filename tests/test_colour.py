@@ -141,3 +141,25 @@ def test_srgb_transfer_functions_equal_the_standard_and_invert():
     back = np.where(want <= 0.0031308, 12.92 * want, 1.055 * want ** (1 / 2.4) - 0.055)
     assert_allclose(tl.linear_to_srgb(tl.srgb_to_linear(x)).render(SHAPE), back, atol=2e-6)
     assert_allclose(back, c, atol=1e-12)
+
+
+def test_remap_levels_and_curve_equal_their_formulas():
+    x, _ = tl.coords()
+    X = _x().astype(np.float64)
+    assert_allclose(
+        tl.remap(x, (0.2, 0.6), (3, -1)).render(SHAPE), 3 + (X - 0.2) * (-4 / 0.4), atol=5e-6
+    )
+    s = np.clip((X - 0.1) / 0.7, 0, 1)
+    want = 0.2 + 0.6 * s ** (1 / 1.8)
+    assert_allclose(tl.levels(x, 0.1, 0.8, 1.8, 0.2, 0.8).render(SHAPE), want, atol=2e-6)
+    points = [(0.1, 0.0), (0.4, 0.9), (0.7, 0.5), (0.9, 1.0)]
+    want = np.interp(X, [p for p, _ in points], [v for _, v in points])
+    assert_allclose(tl.curve(x, points).render(SHAPE), want, atol=2e-6)
+    with pytest.raises(ValueError, match="in_lo"):
+        tl.levels(x, 0.5, 0.5)
+    with pytest.raises(ValueError, match="gamma"):
+        tl.levels(x, gamma=0)
+    with pytest.raises(ValueError, match="source"):
+        tl.remap(x, (1, 1))
+    with pytest.raises(TypeError, match="points"):
+        tl.curve(x, [(0.1, 0.2, 0.3)])

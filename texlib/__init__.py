@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from . import filters, io, raster, resample
 from ._runtime.context import clear_caches
-from .colour import blend, linear_to_srgb, ramp, srgb_to_linear
+from .colour import blend, curve, levels, linear_to_srgb, ramp, remap, srgb_to_linear
 from .errors import (
     AllocationError,
     ArgumentTypeError,
@@ -100,6 +100,7 @@ __all__ = [
     "clear_caches",
     "coords",
     "cos",
+    "curve",
     "exp",
     "fbm",
     "fill_polygon",
@@ -110,6 +111,7 @@ __all__ = [
     "gaussian",
     "io",
     "laplacian",
+    "levels",
     "linear_to_srgb",
     "log",
     "marble",
@@ -123,6 +125,7 @@ __all__ = [
     "precompile",
     "ramp",
     "raster",
+    "remap",
     "resample",
     "resize_bilinear",
     "ridged",
