@@ -80,7 +80,8 @@ def levels(
 
 def curve(f: object, points: object, *, interp: str = "linear") -> Field:
     """A tone curve through ``points = [(x0, y0), (x1, y1), ...]`` (increasing x): linear
-    (or ``"ease"``d) between the points, flat beyond the first and the last.
+    between the points (smoothstep-eased with ``interp="ease"``), flat beyond the first
+    and the last.
 
     Examples
     --------
