@@ -508,3 +508,51 @@ def test_failed_flush_keeps_old_file(tmp_path, monkeypatch):
     monkeypatch.undo()
     assert target.read_bytes() == old
     assert _only(tmp_path) == ["a.exr"]
+
+
+# --------------------------------------------------------------------------- colour spaces
+
+
+def _stored_colorspace(path):
+    inp = oiio.ImageInput.open(str(path))
+    try:
+        return str(inp.spec().getattribute("oiio:ColorSpace") or "").lower()
+    finally:
+        inp.close()
+
+
+def _srgb(v):
+    v = np.clip(np.asarray(v, np.float64), 0, 1)
+    return np.where(v <= 0.0031308, 12.92 * v, 1.055 * v ** (1 / 2.4) - 0.055)
+
+
+@pytest.mark.parametrize(("name", "bits"), [("a.png", 8), ("a.png", 16), ("a.tif", 16)])
+@pytest.mark.parametrize("channels", [1, 2, 3, 4])
+def test_linear_data_is_encoded_to_srgb_in_integer_files(tmp_path, name, bits, channels):
+    linear = _unit_floats(channels, seed=9)
+    path = tio.write_image(tmp_path / name, linear, bits=bits, colorspace="linear")
+    top = 2**bits - 1
+    want = _srgb(linear)
+    if channels in (2, 4):  # alpha stays linear
+        want[..., -1] = linear[..., -1]
+    np.testing.assert_array_equal(tio.read_image(path), np.rint(want * top).astype(f"uint{bits}"))
+    assert "srgb" in _stored_colorspace(path)
+
+
+def test_float_files_keep_linear_values_and_say_so(tmp_path):
+    linear = _unit_floats(3, seed=10)
+    path = tio.write_image(tmp_path / "a.exr", linear, colorspace="linear")
+    np.testing.assert_array_equal(tio.read_image(path), linear)
+    assert "lin" in _stored_colorspace(path)
+    encoded = tio.write_image(tmp_path / "s.exr", linear, colorspace="srgb")
+    np.testing.assert_array_equal(tio.read_image(encoded), linear)  # already encoded: as is
+    assert "srgb" in _stored_colorspace(encoded)
+
+
+def test_srgb_data_is_stored_as_is_and_bad_colorspaces_are_refused(tmp_path):
+    values = _unit_floats(3, seed=11)
+    plain = tio.read_image(tio.write_image(tmp_path / "p.png", values))
+    labelled = tio.read_image(tio.write_image(tmp_path / "s.png", values, colorspace="srgb"))
+    np.testing.assert_array_equal(plain, labelled)
+    with pytest.raises(ValueError, match="colorspace"):
+        tio.write_image(tmp_path / "x.png", values, colorspace="rec2020")

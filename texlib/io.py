@@ -59,7 +59,11 @@ _UNASSOCIATED = "oiio:UnassociatedAlpha"
 
 
 def write_image(
-    path: str | os.PathLike[str], image: np.ndarray, *, bits: int | None = None
+    path: str | os.PathLike[str],
+    image: np.ndarray,
+    *,
+    bits: int | None = None,
+    colorspace: str | None = None,
 ) -> Path:
     """Write an image atomically, in the format given by the file extension.
 
@@ -83,6 +87,14 @@ def write_image(
         Stored bit depth: 8 or 16 for PNG (default 8); 8, 16 or 32 (float)
         for TIFF (default 16 for float input, else the input's own width);
         16 (half) or 32 (float) for EXR (default 32).
+    colorspace : {None, "linear", "srgb"}, optional
+        What the values are. ``None`` (default): nothing is converted and the file
+        names no colour space. ``"linear"``: linear light; an 8- or 16-bit file
+        stores the sRGB encoding of the colour channels (IEC 61966-2-1; alpha, the
+        second of two or fourth of four channels, stays linear) and says ``sRGB`` in
+        its metadata (``oiio:ColorSpace``), a float file stores the values as they are
+        and says ``linear``. ``"srgb"``: already sRGB-encoded, stored as they are and
+        labelled ``sRGB``. :func:`read_image` returns the stored values.
 
     Returns
     -------
@@ -142,7 +154,11 @@ def write_image(
         raise InvalidArgumentError(
             f"bits must be one of {sorted(allowed)} for {suffix} files, got {bits!r}"
         )
-    data = np.ascontiguousarray(_convert(pixels, allowed[bits]))
+    stored = allowed[bits]
+    label = _colorspace_label(colorspace, stored)
+    if colorspace == "linear" and np.dtype(stored).kind == "u":
+        pixels = _encode_srgb(pixels)
+    data = np.ascontiguousarray(_convert(pixels, stored))
 
     if not path.parent.is_dir():
         raise MissingFileError(
@@ -154,7 +170,7 @@ def write_image(
         raise FileError(errno.EISDIR, "is a directory, not an image file", str(path))
     tmp = _reserve_temp(path)
     try:
-        _write_oiio(path, tmp, data)
+        _write_oiio(path, tmp, data, label)
         _sync(tmp)
         _verify(path, tmp, data)
         try:
@@ -345,7 +361,36 @@ def _verify(final: Path, tmp: Path, data: np.ndarray) -> None:
         )
 
 
-def _write_oiio(final: Path, tmp: Path, data: np.ndarray) -> None:
+def _colorspace_label(colorspace: object, stored: type[np.generic]) -> str | None:
+    """The ``oiio:ColorSpace`` a file of ``stored`` values gets for ``colorspace``."""
+    if colorspace is None:
+        return None
+    if colorspace not in ("linear", "srgb"):
+        raise InvalidArgumentError(
+            f"colorspace must be None, 'linear' or 'srgb', got {colorspace!r}"
+        )
+    if colorspace == "linear" and np.dtype(stored).kind == "f":
+        return "linear"
+    return "sRGB"
+
+
+def _encode_srgb(pixels: np.ndarray) -> np.ndarray:
+    """Linear values (floats in [0, 1], or integers over their maximum) to the sRGB
+    encoding, in float64; alpha (the 2nd of 2 or 4th of 4 channels) is kept."""
+    values = pixels.astype(np.float64)
+    if pixels.dtype.kind == "u":
+        values /= float(np.iinfo(pixels.dtype).max)
+    channels = 1 if values.ndim == 2 else values.shape[2]
+    colour = values if channels in (1, 3) else values[..., :-1]
+    clipped = np.clip(colour, 0.0, 1.0)
+    encoded = np.where(clipped <= 0.0031308, 12.92 * clipped, 1.055 * clipped ** (1 / 2.4) - 0.055)
+    encoded = np.where(np.isnan(colour), colour, encoded)  # NaN stays an error downstream
+    if channels in (1, 3):
+        return encoded
+    return np.concatenate([encoded, values[..., -1:]], axis=-1)
+
+
+def _write_oiio(final: Path, tmp: Path, data: np.ndarray, colorspace: str | None = None) -> None:
     """Write ``data`` to ``tmp`` in the file format that ``final``'s name selects."""
     rows, cols = data.shape[:2]
     channels = 1 if data.ndim == 2 else data.shape[2]
@@ -354,6 +399,8 @@ def _write_oiio(final: Path, tmp: Path, data: np.ndarray) -> None:
     data = data.reshape(rows, cols, channels)
     spec = oiio.ImageSpec(cols, rows, channels, _OIIO_TYPE[data.dtype.type])
     spec.attribute(_UNASSOCIATED, 1)
+    if colorspace is not None:
+        spec.attribute("oiio:ColorSpace", colorspace)
     # The temporary name ends in ".tmp", so the writer is picked by the final name.
     out = oiio.ImageOutput.create(str(final))
     if out is None:
