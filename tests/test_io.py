@@ -464,8 +464,8 @@ def test_truncating_writer_that_reports_success_keeps_old_file(tmp_path, monkeyp
     old = target.read_bytes()
     real = tio._write_oiio
 
-    def truncating(final, tmp, data):
-        real(final, tmp, data)
+    def truncating(final, tmp, data, *label):
+        real(final, tmp, data, *label)
         size = tmp.stat().st_size
         with open(tmp, "r+b") as f:
             f.truncate(size // 2)
@@ -484,7 +484,9 @@ def test_writer_that_writes_other_pixels_keeps_old_file(tmp_path, monkeypatch):
     tio.write_image(target, _uints(np.uint8, 3, seed=7))
     old = target.read_bytes()
     real = tio._write_oiio
-    monkeypatch.setattr(tio, "_write_oiio", lambda final, tmp, data: real(final, tmp, data ^ 1))
+    monkeypatch.setattr(
+        tio, "_write_oiio", lambda final, tmp, data, *label: real(final, tmp, data ^ 1, *label)
+    )
     with pytest.raises(tl.FileError, match="differ"):
         tio.write_image(target, _uints(np.uint8, 3, seed=8))
     monkeypatch.undo()

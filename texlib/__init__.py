@@ -29,6 +29,7 @@ from .errors import (
 )
 from .generators import (
     bands,
+    bricks,
     fbm,
     marble,
     perlin,
@@ -96,6 +97,7 @@ __all__ = [
     "bands",
     "blend",
     "box",
+    "bricks",
     "clamp",
     "clear_caches",
     "coords",

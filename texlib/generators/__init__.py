@@ -1,6 +1,7 @@
 """Field generators: lattice noises and their fractal sums, Voronoi cells, sin patterns and
-image lookups."""
+image lookups, bricks."""
 
+from .bricks import bricks
 from .fractal import fbm, ridged, turbulence
 from .noise import perlin, value_noise, white_noise
 from .patterns import bands, marble
@@ -11,6 +12,7 @@ __all__ = [
     "VoronoiMetric",
     "VoronoiOutput",
     "bands",
+    "bricks",
     "fbm",
     "marble",
     "perlin",
