@@ -30,6 +30,7 @@ from .errors import (
 from .generators import (
     bands,
     bricks,
+    directional_warp,
     fbm,
     marble,
     perlin,
@@ -38,6 +39,7 @@ from .generators import (
     turbulence,
     value_noise,
     voronoi,
+    warp,
     white_noise,
 )
 from .graph import (
@@ -103,6 +105,7 @@ __all__ = [
     "coords",
     "cos",
     "curve",
+    "directional_warp",
     "exp",
     "fbm",
     "fill_polygon",
@@ -149,6 +152,7 @@ __all__ = [
     "turbulence",
     "value_noise",
     "voronoi",
+    "warp",
     "where",
     "white_noise",
 ]

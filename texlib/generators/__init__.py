@@ -7,12 +7,14 @@ from .noise import perlin, value_noise, white_noise
 from .patterns import bands, marble
 from .texture import texture
 from .voronoi import VoronoiMetric, VoronoiOutput, voronoi
+from .warp import directional_warp, warp
 
 __all__ = [
     "VoronoiMetric",
     "VoronoiOutput",
     "bands",
     "bricks",
+    "directional_warp",
     "fbm",
     "marble",
     "perlin",
@@ -21,5 +23,6 @@ __all__ = [
     "turbulence",
     "value_noise",
     "voronoi",
+    "warp",
     "white_noise",
 ]
