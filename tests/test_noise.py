@@ -385,9 +385,10 @@ def test_bad_interp_at_and_base():
     with pytest.raises(ValueError, match=r"at\[1\]"):
         tl.perlin(at=(x, tl.stack(x, y)))
     with pytest.raises(TypeError, match="noise"):
-        tl.fbm(x + 1)
-    with pytest.raises(TypeError, match="noise"):
-        tl.fbm(tl.fbm(tl.perlin()))
+        tl.fbm("perlin")
+    # any field is a base (its octaves are unrolled), fractals of fractals included
+    assert tl.fbm(x + 1, octaves=2).render((2, 2)).shape == (2, 2)
+    assert tl.fbm(tl.fbm(tl.perlin(), octaves=2), octaves=2).render((2, 2)).shape == (2, 2)
     with pytest.raises(ValueError, match="gain"):
         tl.fbm(tl.perlin(), gain=float("nan"))
     with pytest.raises(ValueError, match="lacunarity"):

@@ -356,8 +356,10 @@ def test_bad_at_and_fractal_of_position():
     x, y = tl.coords()
     with pytest.raises(ValueError, match="2 components"):
         tl.voronoi(at=(x, y, 0.5))
-    with pytest.raises(TypeError, match="1-channel"):
-        tl.fbm(tl.voronoi(output="position"))
+    with pytest.raises(ValueError, match="1-channel"):
+        tl.ridged(tl.voronoi(output="position"))
+    # fbm sums any field's octaves: the site position's two channels each
+    assert tl.fbm(tl.voronoi(output="position"), octaves=2).render((2, 2)).shape == (2, 2, 2)
 
 
 @pytest.mark.parametrize("metric", ["euclidean", "manhattan", "chebyshev", "minkowski"])

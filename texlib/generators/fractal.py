@@ -14,6 +14,7 @@ from .._runtime.validate import check_int, check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.codegen import Emitter, Val
 from ..graph.field import Arity, Field, Packed, Refs, RowFusion
+from ..graph.ops import clamp, coords
 from .lattice import Generator
 
 __all__ = ["fbm", "ridged", "turbulence"]
@@ -117,12 +118,45 @@ def first_amplitude(gain: float, octaves: int) -> float:
     return max(amplitude, _SMALLEST_NORMAL)
 
 
+# Octave offsets of a fractal over any field, in texture units: the fractional parts of
+# multiples of the golden ratio and of sqrt(2), scaled, so no two octaves line up
+_OFFSET_STEPS = ((math.sqrt(5) - 1) / 2 * 7.0, (math.sqrt(2) - 1) * 5.0)
+
+
+def _unrolled(kind: str, base: Field, octaves: int, lacunarity: float, gain: float) -> Field:
+    """The fractal sum over any field: octave k is ``base`` at ``p lacunarity**k + o_k``,
+    unrolled into the graph (so the octave count is part of the program here)."""
+    from ..graph.substitute import at_coordinates
+
+    x, y = coords()
+    amplitudes = [gain**k for k in range(octaves)]
+    if gain > 1:  # the largest weight near 1, as the generator path does
+        amplitudes = [a / amplitudes[-1] for a in amplitudes]
+    total: Field | None = None
+    previous: Field | None = None
+    for k, amp in enumerate(amplitudes):
+        freq = lacunarity**k
+        ox, oy = (k * step % 1.0 * 16.0 for step in _OFFSET_STEPS)
+        n = at_coordinates(base, x * freq + ox, y * freq + oy) if k else base
+        if kind == "turbulence":
+            term = abs(n)
+        elif kind == "ridged":
+            ridge = 1 - abs(n)
+            term = ridge if previous is None else ridge * clamp(2 * previous, 0.0, 1.0)
+            previous = term
+        else:
+            term = n
+        total = term * amp if total is None else total + term * amp
+    assert total is not None
+    return total * (1.0 / sum(amplitudes))
+
+
 def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain: object) -> Field:
-    if not isinstance(noise, Generator) or noise.channels != 1:
-        raise ArgumentTypeError(
-            f"noise must be a 1-channel field made by a texlib generator (perlin, "
-            f"value_noise, white_noise, voronoi), got {noise!r}"
-        )
+    if not isinstance(noise, Field):
+        raise ArgumentTypeError(f"noise must be a texlib Field, got {type(noise).__name__}")
+    if kind == "ridged" and noise.channels != 1:
+        raise InvalidArgumentError(f"ridged needs a 1-channel field, got {noise.channels}")
+    generator = isinstance(noise, Generator) and noise.channels == 1
     octaves = check_int("octaves", octaves, low=1, high=32)
     lacunarity = check_real("lacunarity", lacunarity, low=0, low_open=True)
     gain = check_real("gain", gain, low=0, low_open=True)
@@ -131,6 +165,8 @@ def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain
             f"gain**(octaves - 1) must be at most 2**{_LARGEST_SPAN_LOG2} (about 1e75): the "
             f"octave weights would overflow float32; got gain={gain!r}, octaves={octaves}"
         )
+    if not generator or not isinstance(noise, Generator):
+        return _unrolled(kind, noise, octaves, lacunarity, gain)
     if noise.tileable and not lacunarity.is_integer():
         raise InvalidArgumentError(
             f"lacunarity must be an integer when the noise is tileable (each octave's period "
@@ -149,9 +185,14 @@ def fbm(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float 
     Parameters
     ----------
     noise : Field
-        A field made by :func:`perlin`, :func:`value_noise` or :func:`white_noise`.
+        The base. A 1-channel generator (:func:`perlin`, :func:`value_noise`,
+        :func:`white_noise`, :func:`voronoi`) sums in a loop inside the kernel, each octave
+        reseeded. Any other field (``marble(...)``, ``n + 1``, a warped or coloured field)
+        is evaluated at ``p lacunarity**k + o_k`` for fixed octave offsets ``o_k``, the
+        octaves unrolled into the program; a tileable field with an integer lacunarity stays
+        tileable.
     octaves : int
-        In [1, 32]; a kernel argument (changing it does not rebuild).
+        In [1, 32]; for generator bases a kernel argument (changing it does not rebuild).
     lacunarity : float
         Frequency ratio between octaves (> 0; an integer when ``noise`` is tileable, which
         keeps the sum tileable).
