@@ -26,7 +26,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 import numpy as np  # noqa: E402
-from timing import median_time  # noqa: E402
+from timing import cpu_model, median_time  # noqa: E402
 
 import texlib as tl  # noqa: E402
 
@@ -42,13 +42,7 @@ def material(seed: int = 1) -> tl.Field:
 
 
 def _machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as info:
-            cpu = next(line.split(":", 1)[1].strip() for line in info if "model name" in line)
-    except (OSError, StopIteration):
-        pass
-    return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}"
+    return f"{cpu_model()}, {os.cpu_count()} cores, Python {platform.python_version()}"
 
 
 def in_memory(side: int, repeats: int) -> dict[str, float]:

@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import tempfile
@@ -34,7 +33,7 @@ sys.path[:0] = [str(HERE), str(HERE.parent / "tests")]
 import peers  # noqa: E402
 from reference import noise as ref  # noqa: E402
 from reference import voronoi as vref  # noqa: E402
-from timing import alternating_medians, median_time, msamples_per_s  # noqa: E402
+from timing import alternating_medians, cpu_model, median_time, msamples_per_s  # noqa: E402
 
 import texlib as tl  # noqa: E402
 
@@ -328,15 +327,9 @@ def _machine():
     from texlib._runtime.context import runtime
 
     facts = runtime().facts
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as info:
-            cpu = next(
-                line.split(":", 1)[1].strip() for line in info if line.startswith("model name")
-            )
-    except (OSError, StopIteration):
-        pass
-    return f"{cpu}, {os.cpu_count()} cores; {facts.platform} / {facts.name} ({facts.version})"
+    return (
+        f"{cpu_model()}, {os.cpu_count()} cores; {facts.platform} / {facts.name} ({facts.version})"
+    )
 
 
 def markdown(result):

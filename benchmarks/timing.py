@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import platform
 import statistics
 import time
 from collections.abc import Callable
@@ -64,3 +65,17 @@ def alternating_medians(
 def msamples_per_s(n_samples: int, seconds: float) -> float:
     """Throughput in millions of samples per second."""
     return n_samples / seconds / 1e6
+
+
+def cpu_model() -> str:
+    """The CPU's model name from ``/proc/cpuinfo`` (else what ``platform`` knows), for the
+    header of every result table: figures are only comparable on one machine."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as info:
+            cpu = next(
+                line.split(":", 1)[1].strip() for line in info if line.startswith("model name")
+            )
+    except (OSError, StopIteration):
+        pass
+    return cpu
