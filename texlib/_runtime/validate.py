@@ -88,6 +88,19 @@ def check_choice(name: str, value: _T, choices: Collection[object]) -> _T:
     return value
 
 
+def check_items(name: str, value: object, count: int, form: str) -> tuple[object, ...]:
+    """``value`` as a tuple of ``count`` items (unchecked), else a TypeError saying ``name``
+    must be ``form`` (e.g. ``"a tuple (x0, y0, x1, y1)"``)."""
+    try:
+        # tuple() raises the TypeError handled below for anything not iterable
+        items = tuple(cast("Iterable[object]", value))
+    except TypeError:
+        items = ()
+    if len(items) != count:
+        raise ArgumentTypeError(f"{name} must be {form}, got {value!r}")
+    return items
+
+
 def check_shape(name: str, shape: object, *, max_side: int = 1 << 16) -> tuple[int, int]:
     """Return ``(rows, cols)`` as Python ints, each in ``[1, max_side]``.
 

@@ -33,14 +33,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import TYPE_CHECKING, cast
+from typing import TYPE_CHECKING
 
-from .._runtime.validate import check_real
-from ..errors import ArgumentTypeError, InvalidArgumentError
+from .._runtime.validate import check_items, check_real
+from ..errors import InvalidArgumentError
 
 if TYPE_CHECKING:
-    from collections.abc import Iterable
-
     import numpy as np
 
 __all__ = ["AxisGrid", "axis_grid", "check_region"]
@@ -133,15 +131,7 @@ def check_region(region: object) -> tuple[float, float, float, float]:
     """
     if region is None:
         return (0.0, 0.0, 1.0, 1.0)
-    try:
-        # tuple() raises the TypeError handled below for anything not iterable
-        values = tuple(cast("Iterable[object]", region))
-    except TypeError:
-        raise ArgumentTypeError(
-            f"region must be a tuple (x0, y0, x1, y1), got {region!r}"
-        ) from None
-    if len(values) != 4:
-        raise ArgumentTypeError(f"region must be a tuple (x0, y0, x1, y1), got {region!r}")
+    values = check_items("region", region, 4, "a tuple (x0, y0, x1, y1)")
     x0, y0, x1, y1 = (check_real(f"region[{i}]", v) for i, v in enumerate(values))
     if not (x1 > x0 and y1 > y0):
         raise InvalidArgumentError(

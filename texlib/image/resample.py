@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import contextlib
 import functools
-from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import cast
 
@@ -31,7 +30,7 @@ from .._runtime.buffers import OutputBuffer, copied_buffer, host_buffer, new_out
 from .._runtime.context import ContextArg, Runtime, on_clear_caches, runtime
 from .._runtime.launch import Kernel
 from .._runtime.memory import opencl_operation
-from .._runtime.validate import check_coordinates, check_int, check_real, check_shape
+from .._runtime.validate import check_coordinates, check_int, check_items, check_real, check_shape
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from .arrays import MAX_SIDE, check_array, planes_of, to_layout, work_dtype
 from .border import Border, border_index, border_mode
@@ -562,17 +561,7 @@ def sample_bilinear(
 
 
 def _bounds(name: str, value: object) -> tuple[float, float, float, float]:
-    try:
-        # tuple() raises the TypeError handled below for anything not iterable
-        values = tuple(cast("Iterable[object]", value))
-    except TypeError:
-        raise ArgumentTypeError(
-            f"{name} must be a tuple (r_min, s_min, r_max, s_max), got {value!r}"
-        ) from None
-    if len(values) != 4:
-        raise ArgumentTypeError(
-            f"{name} must be a tuple (r_min, s_min, r_max, s_max), got {value!r}"
-        )
+    values = check_items(name, value, 4, "a tuple (r_min, s_min, r_max, s_max)")
     r0, s0, r1, s1 = (check_real(f"{name}[{i}]", v) for i, v in enumerate(values))
     return r0, s0, r1, s1
 

@@ -15,13 +15,13 @@ Dask's periodic boundary), so results equal the whole-image filter.
 from __future__ import annotations
 
 import pickle
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from types import ModuleType
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
-from .._runtime.validate import check_choice, check_int, check_shape, is_dask_array
+from .._runtime.validate import check_choice, check_int, check_items, check_shape, is_dask_array
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.codegen import PRECISIONS
 from ..graph.grid import check_region
@@ -68,15 +68,7 @@ def _render_block(
 def _check_chunks(chunks: object) -> tuple[int, int]:
     if isinstance(chunks, (int, np.integer)) and not isinstance(chunks, bool):
         chunks = (chunks, chunks)
-    try:
-        # tuple() raises the TypeError handled below for anything not iterable
-        pair = tuple(cast("Iterable[object]", chunks))
-    except TypeError:
-        raise ArgumentTypeError(
-            f"chunks must be an int or (rows, cols), got {type(chunks).__name__}"
-        ) from None
-    if len(pair) != 2:
-        raise ArgumentTypeError(f"chunks must be an int or (rows, cols), got {chunks!r}")
+    pair = check_items("chunks", chunks, 2, "an int or (rows, cols)")
     rows, cols = (check_int(f"chunks[{i}]", v, low=1, high=1 << 16) for i, v in enumerate(pair))
     return rows, cols
 
