@@ -159,7 +159,7 @@ def _load_user_field(path: str, traceback_wanted: bool) -> Field:
     import runpy
     import traceback
 
-    from .graph.field import Field
+    from .gallery import field_of
 
     source = Path(path)
     if not source.exists():
@@ -182,14 +182,7 @@ def _load_user_field(path: str, traceback_wanted: bool) -> Field:
         where = f"{path}:{frames[-1].lineno}" if frames else str(path)
         shown = f"\n    {frames[-1].line}" if frames and frames[-1].line else ""
         raise UserFileError(f"{where}: {type(err).__name__}: {err}{shown}") from None
-    if "field" not in namespace:
-        found = sorted(k for k, v in namespace.items() if isinstance(v, Field))
-        hint = f" (Fields it defines: {', '.join(found)})" if found else ""
-        raise UserFileError(f"{path}: define the texture as a variable named `field`{hint}")
-    field = namespace["field"]
-    if not isinstance(field, Field):
-        raise UserFileError(f"{path}: `field` must be a texlib Field, got {type(field).__name__}")
-    return field
+    return field_of(namespace, path)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -48,12 +48,28 @@ def load_field(path: str | os.PathLike[str]) -> tuple[Field, str]:
         If the script defines no ``field`` that is a texlib Field.
     """
     namespace = runpy.run_path(str(path), run_name="__texlib_panel__")
-    field = namespace.get("field")
-    if not isinstance(field, Field):
+    return field_of(namespace, path), (namespace.get("__doc__") or "").strip()
+
+
+def field_of(namespace: dict[str, object], path: str | os.PathLike[str]) -> Field:
+    """The ``field`` a script at ``path`` defined in ``namespace`` (what it ran into).
+
+    Raises
+    ------
+    texlib.InvalidArgumentError
+        If there is no ``field`` (naming the Fields the script does define), or it is not a
+        texlib Field (naming its type).
+    """
+    if "field" not in namespace:
         found = sorted(k for k, v in namespace.items() if isinstance(v, Field))
         hint = f" (Fields it defines: {', '.join(found)})" if found else ""
         raise InvalidArgumentError(f"{path}: define the texture as a variable named `field`{hint}")
-    return field, (namespace.get("__doc__") or "").strip()
+    field = namespace["field"]
+    if not isinstance(field, Field):
+        raise InvalidArgumentError(
+            f"{path}: `field` must be a texlib Field, got {type(field).__name__}"
+        )
+    return field
 
 
 @dataclass(frozen=True)
