@@ -40,6 +40,8 @@ from ..graph.field import Field
 from ..graph.grid import check_region
 from ..graph.render import render_window
 from ..image.resample import mip_footprints, mip_rows, mip_shape
+from ..io import _convert as convert
+from ..io import _sync as sync_path
 
 if TYPE_CHECKING:
     from typing_extensions import Buffer
@@ -151,9 +153,7 @@ def _stored_dtype(
 
 
 def _convert(band: np.ndarray, stored: np.dtype) -> np.ndarray:
-    from ..io import _convert as convert  # the conversions write_image documents
-
-    return np.ascontiguousarray(convert(band, stored.type))
+    return np.ascontiguousarray(convert(band, stored.type))  # as write_image converts
 
 
 # ---- sinks ---------------------------------------------------------------------------------
@@ -537,13 +537,10 @@ def _put(sink: _OiioSink | _ZarrSink, reducer: _Reducer | None, r0: int, band: n
 
 
 def _sync(path: Path) -> None:
+    """Flush a written file, or every file of a written folder (Zarr), to storage."""
     targets = [path] if path.is_file() else [p for p in path.rglob("*") if p.is_file()]
     for target in targets:
-        fd = os.open(target, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
+        sync_path(target)
 
 
 def _remove(path: Path) -> None:
@@ -568,9 +565,5 @@ def _replace(tmp: Path, path: Path) -> None:
         _remove(aside)
     else:
         os.replace(tmp, path)
-    with contextlib.suppress(OSError):
-        fd = os.open(path.parent, os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
+    with contextlib.suppress(OSError):  # the rename is done; a folder flush is a courtesy
+        sync_path(path.parent)
