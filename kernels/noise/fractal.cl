@@ -105,3 +105,39 @@ TL_INLINE void tl_ridged_step(realv *acc, realv *prev, realv n, real_t amp, int 
     *prev = s;
     *acc += amp * s;
 }
+
+// ---- the sums' derivatives ----------------------------------------------------------------
+// For gradients (texlib/graph/derivatives.py): dn[a] is the octave's partial derivative with
+// respect to axis a of octave 0's lattice position (the base's partial times freq_k), dacc
+// the sum's; d|n| = sign(n) dn (0 at n = 0), and clamp(2r, 0, 1)' = 2 r' strictly inside.
+
+TL_INLINE void tl_fbm_step_d(realv *dacc, const realv *dn, int dims, real_t amp)
+{
+    for (int a = 0; a < dims; ++a)
+        dacc[a] += amp * dn[a];
+}
+
+TL_INLINE void tl_turbulence_step_d(realv *dacc, realv n, const realv *dn, int dims, real_t amp)
+{
+    const realv s = sign(n);
+    for (int a = 0; a < dims; ++a)
+        dacc[a] += amp * s * dn[a];
+}
+
+// prev and dprev: the previous octave's r and dr (r's derivative along each axis).
+TL_INLINE void tl_ridged_step_d(realv *prev, realv *dprev, realv *dacc, realv n, const realv *dn,
+                                int dims, real_t amp, int k)
+{
+    const realv s = (real_t)1 - TL_FABS(n), ds = -sign(n);
+    const realv two_prev = (real_t)2 * *prev;
+    const realv w = k > 0 ? TL_FMIN(TL_FMAX(two_prev, (realv)0), (realv)((real_t)1))
+                          : (realv)((real_t)1);
+    const realv inside = TL_SELECT((realv)((real_t)0), (realv)((real_t)2),
+                                   TL_RMASK((two_prev > (real_t)0) & (two_prev < (real_t)1)));
+    for (int a = 0; a < dims; ++a) {
+        const realv dw = k > 0 ? inside * dprev[a] : (realv)((real_t)0);
+        dprev[a] = ds * dn[a] * w + s * dw;
+        dacc[a] += amp * dprev[a];
+    }
+    *prev = s * w;
+}

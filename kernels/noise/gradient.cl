@@ -23,6 +23,11 @@
 
 TL_INLINE realv tl_perlin2(coordv px, coordv py, uint seed, coord_t period);
 TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t period);
+// The noise (the same bits as above) and its partial derivatives with respect to the
+// lattice position, into d[0..1] (d[0..2]).
+TL_INLINE realv tl_perlin2_d(coordv px, coordv py, uint seed, coord_t period, realv *d);
+TL_INLINE realv tl_perlin3_d(coordv px, coordv py, coordv pz, uint seed, coord_t period,
+                             realv *d);
 
 // ---- private --------------------------------------------------------------------------------
 
@@ -194,3 +199,80 @@ TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t p
     return tl_lerp(lo, hi, z.w) * (real_t)(1.0 / 1.0363539);
 }
 #undef _TL_CORNERS3
+
+// ---- derivatives ------------------------------------------------------------------------------
+// n = sum over corners c of W_c(f) (g_c . (f - c)), W_c the product of the axes' fades (w or
+// 1 - w), so by the product rule
+//   dn/df_a = sum_c W_c g_c[a] + w_a' * (the same blend over the other axes of the corner
+//             differences along a),
+// with w' = 30 f^2 (1 - f)^2 the quintic fade's derivative. The gradient coefficients g_c[a]
+// are the corner term at unit fractions (_tl_grad2(h, 1, 0) is g_c[x]), so they come from the
+// same tables and select forms as the value. Every lane takes the per-lane path: derivatives
+// are asked for by normal maps, not by the hot loops the one-cell paths serve.
+
+static inline realv _tl_fade5_d(realv f)
+{
+    const realv g = f * ((real_t)1 - f);
+    return (real_t)30 * g * g;
+}
+
+TL_INLINE realv tl_perlin2_d(coordv px, coordv py, uint seed, coord_t period, realv *d)
+{
+    const tl_axis_t x = tl_axis(px, period, TL_PX, 0u, 1);
+    const tl_axis_t y = tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 1);
+    const realv gx = x.f - (real_t)1, gy = y.f - (real_t)1;
+    const realv zero = (realv)((real_t)0), one = (realv)((real_t)1);
+    const uintv h[4] = {tl_hash_restv(x.h0 ^ y.h0), tl_hash_restv(x.h1 ^ y.h0),
+                        tl_hash_restv(x.h0 ^ y.h1), tl_hash_restv(x.h1 ^ y.h1)};
+    const realv v00 = _tl_grad2(h[0], x.f, y.f), v10 = _tl_grad2(h[1], gx, y.f);
+    const realv v01 = _tl_grad2(h[2], x.f, gy), v11 = _tl_grad2(h[3], gx, gy);
+    realv cx[4], cy[4];
+    for (int i = 0; i < 4; ++i) {
+        cx[i] = _tl_grad2(h[i], one, zero);
+        cy[i] = _tl_grad2(h[i], zero, one);
+    }
+    d[0] = tl_lerp(tl_lerp(cx[0], cx[1], x.w), tl_lerp(cx[2], cx[3], x.w), y.w) +
+           _tl_fade5_d(x.f) * tl_lerp(v10 - v00, v11 - v01, y.w);
+    d[1] = tl_lerp(tl_lerp(cy[0], cy[1], x.w), tl_lerp(cy[2], cy[3], x.w), y.w) +
+           _tl_fade5_d(y.f) * (tl_lerp(v01, v11, x.w) - tl_lerp(v00, v10, x.w));
+    return tl_lerp(tl_lerp(v00, v10, x.w), tl_lerp(v01, v11, x.w), y.w);
+}
+
+// Trilinear blend of eight corner values v[i + 2j + 4k].
+static inline realv _tl_blend3(const realv *v, realv wx, realv wy, realv wz)
+{
+    const realv lo = tl_lerp(tl_lerp(v[0], v[1], wx), tl_lerp(v[2], v[3], wx), wy);
+    const realv hi = tl_lerp(tl_lerp(v[4], v[5], wx), tl_lerp(v[6], v[7], wx), wy);
+    return tl_lerp(lo, hi, wz);
+}
+
+TL_INLINE realv tl_perlin3_d(coordv px, coordv py, coordv pz, uint seed, coord_t period,
+                             realv *d)
+{
+    const tl_axis_t x = tl_axis(px, period, TL_PX, 0u, 1);
+    const tl_axis_t y = tl_axis(py, period, TL_PY, 0u, 1);
+    const tl_axis_t z = tl_axis(pz, period, TL_PZ, tl_hash_mix1(seed), 1);
+    const realv zero = (realv)((real_t)0), one = (realv)((real_t)1);
+    realv v[8], cx[8], cy[8], cz[8];
+    for (int c = 0; c < 8; ++c) {
+        const int i = c & 1, j = (c >> 1) & 1, k = c >> 2;
+        const uintv h = tl_hash_restv((i ? x.h1 : x.h0) ^ (j ? y.h1 : y.h0) ^ (k ? z.h1 : z.h0));
+        v[c] = _tl_grad3(h, i ? x.f - (real_t)1 : x.f, j ? y.f - (real_t)1 : y.f,
+                         k ? z.f - (real_t)1 : z.f);
+        cx[c] = _tl_grad3(h, one, zero, zero);
+        cy[c] = _tl_grad3(h, zero, one, zero);
+        cz[c] = _tl_grad3(h, zero, zero, one);
+    }
+    // differences along x (blended over y, z), along y (over x, z), along z (over x, y)
+    const realv ax = tl_lerp(tl_lerp(v[1] - v[0], v[3] - v[2], y.w),
+                             tl_lerp(v[5] - v[4], v[7] - v[6], y.w), z.w);
+    const realv ay = tl_lerp(tl_lerp(v[2] - v[0], v[3] - v[1], x.w),
+                             tl_lerp(v[6] - v[4], v[7] - v[5], x.w), z.w);
+    const realv az = tl_lerp(tl_lerp(v[4] - v[0], v[5] - v[1], x.w),
+                             tl_lerp(v[6] - v[2], v[7] - v[3], x.w), y.w);
+    const real_t norm = (real_t)(1.0 / 1.0363539);
+    d[0] = (_tl_blend3(cx, x.w, y.w, z.w) + _tl_fade5_d(x.f) * ax) * norm;
+    d[1] = (_tl_blend3(cy, x.w, y.w, z.w) + _tl_fade5_d(y.f) * ay) * norm;
+    d[2] = (_tl_blend3(cz, x.w, y.w, z.w) + _tl_fade5_d(z.f) * az) * norm;
+    return _tl_blend3(v, x.w, y.w, z.w) * norm;
+}

@@ -13,9 +13,10 @@ from collections.abc import Sequence
 from .._runtime.validate import check_int, check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.codegen import Emitter, Val
+from ..graph.derivatives import Jet, chain
 from ..graph.field import Arity, Field, Packed, Refs, RowFusion
 from ..graph.ops import clamp, coords
-from .lattice import Generator
+from .lattice import Generator, jet_of
 
 __all__ = ["fbm", "ridged", "turbulence"]
 
@@ -94,11 +95,103 @@ class Fractal(Field):
         em.line("}")
         return [Val("real", (out,)) for out in outs]
 
+    def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
+        if self.base.derivative_rule() == "zero" or all(di is None for di in d):
+            return None
+        jet = jet_of(self, FractalJet)
+        return chain([jet[1 + a] for a in range(self.base.dims)], d)
+
     def describe(self) -> str:
         return (
             f"{self.kind}({self.base.describe()}, octaves={self.octaves}, "
             f"lacunarity={self.lacunarity:g}, gain={self.gain:g})"
         )
+
+
+class FractalJet(Jet):
+    """A fractal sum (channel 0, the bits of the :class:`Fractal` alone) and its partial
+    derivatives with respect to each component of its base's ``at`` (channels 1 ..), summed
+    in one octave loop."""
+
+    has_loop = True
+
+    def __init__(self, fractal: Fractal) -> None:
+        self.source = self.fractal = fractal
+        self.inputs = fractal.inputs
+        self.includes = fractal.includes
+        self.channels = 1 + fractal.base.dims
+        self.row_fusion = fractal.row_fusion
+
+    def key(self) -> tuple[object, ...]:
+        return ("fractal-jet", self.fractal.key())
+
+    def arity(self) -> Arity:
+        return self.fractal.arity()
+
+    def pack(self) -> Packed:
+        return self.fractal.pack()
+
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
+        return self.emit_rows(em, [inputs], refs)[0]
+
+    def emit_rows(self, em: Emitter, rows: Sequence[Sequence[Val]], refs: Refs) -> list[Val]:
+        """The octave loop of :meth:`Fractal.emit_rows`, accumulating each octave's value by
+        the sum's step and its partials (times its frequency) by the sum's derivative step
+        (``kernels/noise/fractal.cl``)."""
+        fractal, base = self.fractal, self.fractal.base
+        scale, lacunarity, gain, amp0 = refs.reals[:4]
+        seed, octaves = refs.uints
+        dims = base.dims
+        positions = []
+        for r, inputs in enumerate(rows):
+            em.row = r
+            positions.append(base.lattice_positions(em, inputs, scale))
+        outs = [[em.fresh() for _ in range(1 + dims)] for _ in rows]
+        em.line(f"realv {', '.join(n for row in outs for n in row)};")
+        em.line("{")
+        period = scale if base.tileable else "(coord_t)0"
+        em.line(f"    tl_octave_t o = tl_octave_first({seed}, {period}, (real_t){amp0});")
+        for r in range(len(rows)):
+            zeros = ", ".join("(realv)((real_t)0)" for _ in range(dims))
+            em.line(f"    realv dacc{r}[{dims}] = {{{zeros}}}, dprev{r}[{dims}] = {{{zeros}}};")
+            em.line(f"    realv acc{r} = (realv)((real_t)0), prev{r} = (realv)((real_t)1);")
+            em.line(f"    realv rprev{r} = (realv)((real_t)1);")
+        tiled = int(base.tileable)
+        em.line(
+            f"    for (; o.k < (int){octaves}; "
+            f"tl_octave_next(&o, {seed}, (real_t){gain}, {lacunarity}, {tiled})) {{"
+        )
+        for r, pos in enumerate(positions):
+            moved = [
+                em.declare("coord", f"{p} * o.freq + o.{o}")
+                for p, o in zip(pos, ("ox", "oy", "oz"), strict=False)
+            ]
+            n, partials = base.jet_exprs(em, moved, "o.seed", "o.period", refs.reals[4:])
+            em.line(
+                f"        const realv dn{r}[{dims}] = "
+                f"{{{', '.join(f'{p} * (real_t)o.freq' for p in partials)}}};"
+            )
+            step = _STEPS[fractal.kind].format(acc=f"acc{r}", prev=f"prev{r}", n=n)
+            em.line(f"        {step}")
+            if fractal.kind == "fbm":
+                em.line(f"        tl_fbm_step_d(dacc{r}, dn{r}, {dims}, o.amp);")
+            elif fractal.kind == "turbulence":
+                em.line(f"        tl_turbulence_step_d(dacc{r}, {n}, dn{r}, {dims}, o.amp);")
+            else:
+                em.line(
+                    f"        tl_ridged_step_d(&rprev{r}, dprev{r}, dacc{r}, {n}, dn{r}, "
+                    f"{dims}, o.amp, o.k);"
+                )
+        em.line("    }")
+        for r, (value, *partials) in enumerate(outs):
+            em.line(f"    {value} = acc{r} / o.norm;")
+            for a, out in enumerate(partials):
+                em.line(f"    {out} = dacc{r}[{a}] / o.norm * (real_t){scale};")
+        em.line("}")
+        return [Val("real", tuple(row)) for row in outs]
+
+    def describe(self) -> str:
+        return f"jet({self.fractal.describe()})"
 
 
 # the smallest normal float32, and the largest gain**(octaves - 1) whose amplitudes, scaled

@@ -12,10 +12,18 @@ from collections.abc import Sequence
 from .._runtime.validate import check_int, check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.codegen import Emitter, Val
+from ..graph.derivatives import Jet, chain
 from ..graph.field import Arity, Field, Packed, Refs
 from ..graph.ops import as_field, coords
 
-__all__ = ["MAX_SEED", "Generator", "check_at", "check_lattice", "check_seed"]
+__all__ = [
+    "MAX_SEED",
+    "Generator",
+    "LatticeJet",
+    "check_at",
+    "check_lattice",
+    "check_seed",
+]
 
 MAX_SEED = 2**32 - 1
 _MAX_PERIOD = 2**31
@@ -110,6 +118,100 @@ class Generator(Field):
         value = self.call(pos, refs.uints[0], period, refs.reals[1:])
         return Val("real", (em.declare("real", value),))
 
+    # -- derivatives --------------------------------------------------------------------------
+
+    #: lattice cells: the step of the central difference that differentiates a generator
+    #: without an analytic derivative (value noise, Voronoi distances); small against a
+    #: cell, large against float32's resolution of the fraction (2**-24)
+    LATTICE_STEP = 2.0**-10
+
+    def derivative_rule(self) -> str:
+        """How the generator differentiates: ``"exact"`` (analytic, in the kernel),
+        ``"zero"`` (piecewise constant) or ``"numeric"`` (a central difference in the
+        lattice of :attr:`LATTICE_STEP` cells)."""
+        return {"perlin": "exact", "white": "zero"}.get(self.kind, "numeric")
+
+    def jet_exprs(
+        self, em: Emitter, positions: Sequence[str], seed: str, period: str, extra: Sequence[str]
+    ) -> tuple[str, list[str]]:
+        """Emit the noise and its partial derivatives with respect to each lattice position
+        component at ``positions``; return their variable names (realv). The value has the
+        bits of :meth:`call`."""
+        if self.derivative_rule() == "exact":
+            names = [em.fresh() for _ in positions]
+            d = em.fresh()
+            em.line(f"realv {d}[{len(positions)}];")
+            value = em.declare(
+                "real", f"{self.function}_d({', '.join(positions)}, {seed}, {period}, {d})"
+            )
+            for a, name in enumerate(names):
+                em.line(f"const realv {name} = {d}[{a}];")
+            return value, names
+        value = em.declare("real", self.call(positions, seed, period, extra))
+        h = f"(coord_t){self.LATTICE_STEP!r}"
+        names = []
+        for a in range(len(positions)):
+            ahead = [f"({p} + {h})" if i == a else p for i, p in enumerate(positions)]
+            behind = [f"({p} - {h})" if i == a else p for i, p in enumerate(positions)]
+            forward = self.call(ahead, seed, period, extra)
+            backward = self.call(behind, seed, period, extra)
+            half_inverse = f"(real_t){0.5 / self.LATTICE_STEP!r}"
+            names.append(em.declare("real", f"({forward} - {backward}) * {half_inverse}"))
+        return value, names
+
+    def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
+        if self.derivative_rule() == "zero" or all(di is None for di in d):
+            return None
+        jet = jet_of(self, LatticeJet)
+        return chain([jet[1 + a] for a in range(self.dims)], d)
+
     def describe(self) -> str:
         extra = ", tileable=True" if self.tileable else ""
         return f"{self.kind}(scale={self.scale:g}, seed={self.seed}{extra})"
+
+
+def jet_of(node: Field, kind: type[Field]) -> Field:
+    """The node's jet (built once per node, so x and y share it)."""
+    partials = node.__dict__.get("_jet")
+    # a copy of the node with new inputs (texlib.graph.substitute) must not reuse the original's
+    stale = partials is not None and any(
+        a is not b for a, b in zip(partials.inputs, node.inputs, strict=True)
+    )
+    if partials is None or stale:
+        partials = kind(node)  # type: ignore[call-arg]
+        node.__dict__["_jet"] = partials
+    return partials
+
+
+class LatticeJet(Jet):
+    """A 1-channel generator's value (channel 0) and its partial derivatives with respect to
+    each component of its ``at`` (channels 1 ..): the lattice derivatives times ``scale``."""
+
+    def __init__(self, generator: Generator) -> None:
+        self.source = self.generator = generator
+        self.inputs = generator.inputs
+        self.includes = generator.includes
+        self.channels = 1 + generator.dims
+        self.row_fusion = generator.row_fusion
+        self.has_loop = generator.has_loop
+
+    def key(self) -> tuple[object, ...]:
+        return ("lattice-jet", self.generator.key())
+
+    def arity(self) -> Arity:
+        return self.generator.arity()
+
+    def pack(self) -> Packed:
+        return self.generator.pack()
+
+    def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
+        gen = self.generator
+        scale = refs.reals[0]
+        pos = gen.lattice_positions(em, inputs, scale)
+        period = scale if gen.tileable else "(coord_t)0"
+        value, names = gen.jet_exprs(em, pos, refs.uints[0], period, refs.reals[1:])
+        partials = (em.declare("real", f"{n} * (real_t){scale}") for n in names)
+        return Val("real", (value, *partials))
+
+    def describe(self) -> str:
+        return f"jet({self.generator.describe()})"

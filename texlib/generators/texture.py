@@ -29,6 +29,9 @@ class Texture(Field):
         self.mode, self.cval = mode, cval
         self.inputs = at
         self.channels = image.shape[2]
+        # differentiated numerically (bilinear taps have no derivative at texel edges): a
+        # quarter texel, inside the texel a point lies in more often than not
+        self.derivative_step = 0.25 / max(image.shape[0], image.shape[1])
 
     def key(self) -> tuple[object, ...]:
         # the image's shape is compiled in (its sizes index the taps); its values are not

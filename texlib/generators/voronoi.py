@@ -82,6 +82,11 @@ class Voronoi(Generator):
     def key(self) -> tuple[object, ...]:
         return ("voronoi", self.tileable, int(self.metric), int(self.output))
 
+    def derivative_rule(self) -> str:
+        # cell values, ids and site positions are constant within each cell
+        constant = (VoronoiOutput.CELL_VALUE, VoronoiOutput.CELL_ID, VoronoiOutput.POSITION)
+        return "zero" if self.output in constant else "numeric"
+
     def call(self, positions: Sequence[str], seed: str, period: str, extra: Sequence[str]) -> str:
         jitter, exponent, smoothness = extra
         return (

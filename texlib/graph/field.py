@@ -19,7 +19,9 @@ Every node derives from :class:`Field` and declares, instead of being probed:
   after it;
 - :meth:`Field.emit` (one row of pixels) or :meth:`Field.emit_rows` (several rows at once);
 - ``row_fusion`` (:class:`RowFusion`) and ``has_loop``: what the kernel's row handling
-  should do for graphs holding it.
+  should do for graphs holding it;
+- :meth:`Field.derivative`: its derivative along a coordinate axis, as nodes, given its
+  inputs' (forward-mode differentiation: :mod:`texlib.graph.derivatives`).
 
 >>> import texlib as tl
 >>> x, y = tl.coords()
@@ -97,6 +99,9 @@ class Field:
     includes: tuple[str, ...] = ()
     row_fusion: RowFusion = RowFusion.NEUTRAL
     has_loop: bool = False  #: a loop in its code: the grid kernel then does not unroll rows
+    #: the step, in its inputs' units, of the central difference that differentiates a node
+    #: without an analytic rule (:meth:`derivative`)
+    derivative_step: float = 2.0**-12
 
     def key(self) -> tuple[Any, ...]:
         """The node's structure: everything that changes its code, no numbers."""
@@ -129,6 +134,24 @@ class Field:
             em.row = r
             values.append(self.emit(em, inputs, refs))
         return values
+
+    def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
+        """This node's derivative along coordinate ``axis`` (0: x, 1: y), as a field.
+
+        ``d`` holds the derivatives of :attr:`inputs` along that axis (``None``: exactly
+        zero); return ``None`` for a zero derivative. The default differentiates the node
+        numerically with respect to each input (a central difference of step
+        :attr:`derivative_step`); nodes with an analytic rule override it.
+        """
+        from .derivatives import numeric
+
+        return numeric(self, d, self.derivative_step)
+
+    def gradient(self) -> tuple[Field, Field]:
+        """``(df/dx, df/dy)`` in texture units (see :func:`texlib.gradient`)."""
+        from .derivatives import gradient
+
+        return gradient(self)
 
     # -- arithmetic ----------------------------------------------------------------------------
 

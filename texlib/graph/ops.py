@@ -12,11 +12,12 @@ from __future__ import annotations
 
 import builtins
 import numbers
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from types import NotImplementedType
 from typing import TypeGuard
 
 from ..errors import ArgumentTypeError, InvalidArgumentError
+from . import derivatives as dv
 from .codegen import Emitter, Val
 from .field import Arity, Field, Packed, Refs
 
@@ -107,6 +108,9 @@ class Coord(Field):
     def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
         return Val("coord", (f"{'xy'[self.axis]}s[{em.row}]",))
 
+    def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
+        return _ONE if axis == self.axis else None
+
     def describe(self) -> str:
         return "xy"[self.axis]
 
@@ -126,8 +130,14 @@ class Const(Field):
     def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
         return Val("num", (refs.reals[0],))
 
+    def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
+        return None
+
     def describe(self) -> str:
         return repr(self.value)
+
+
+_ONE = Const(1.0)
 
 
 # name: (C template, result kind: "exact" keeps coordinate precision, "real" does not)
@@ -208,6 +218,9 @@ class Op(Field):
             exprs.append(em.declare(kind, template.format(*operands, T=_CTYPES[kind])))
         return Val(kind, tuple(exprs))
 
+    def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
+        return _op_derivative(self, d)
+
     def describe(self) -> str:
         parts = [c.describe() for c in self.inputs]
         if self.op in _SYMBOLS:
@@ -229,6 +242,12 @@ class Stack(Field):
         exprs = [em.as_vector(a.kind, kind, e) for a in inputs for e in a.exprs]
         return Val(kind, tuple(exprs))
 
+    def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
+        if all(di is None for di in d):
+            return None
+        pairs = zip(self.inputs, d, strict=True)
+        return Stack([dv.zero_like(f) if di is None else di for f, di in pairs])
+
     def describe(self) -> str:
         return f"stack({', '.join(c.describe() for c in self.inputs)})"
 
@@ -247,6 +266,10 @@ class Channels(Field):
     def emit(self, em: Emitter, inputs: Sequence[Val], refs: Refs) -> Val:
         (value,) = inputs
         return Val(value.kind, tuple(value.exprs[i] for i in self.indices))
+
+    def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
+        (di,) = d
+        return None if di is None else Channels(di, self.indices)
 
     def describe(self) -> str:
         picked = self.indices[0] if len(self.indices) == 1 else list(self.indices)
@@ -286,8 +309,78 @@ class PowInt(Field):
             exprs.append(result)
         return Val(kind, tuple(exprs))
 
+    def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
+        n = self.exponent
+        if n == 0:
+            return None
+        lower = self.inputs[0] if n == 1 else PowInt(self.inputs[0], n - 1)
+        return dv.mul(lower * float(n), d[0])
+
     def describe(self) -> str:
         return f"({self.inputs[0].describe()} ** {self.exponent})"
+
+
+def _zero_if_none(d: Field | None) -> Field:
+    return Const(0.0) if d is None else d
+
+
+def _op_derivative(node: Op, d: Sequence[Field | None]) -> Field | None:
+    """The calculus of each element-wise operation (piecewise-constant ones: zero; the
+    branch-picking ones: the derivative of the branch picked)."""
+    op, a = node.op, node.inputs
+    if all(di is None for di in d) or op in _PIECEWISE_CONSTANT:
+        return None
+    if op == "add":
+        return dv.add(d[0], d[1])
+    if op == "sub":
+        return dv.sub(d[0], d[1])
+    if op == "neg":
+        return dv.neg(d[0])
+    if op == "mul":
+        return dv.add(dv.mul(d[0], a[1]), dv.mul(a[0], d[1]))
+    if op == "div":  # (a' - (a / b) b') / b
+        return dv.mul(dv.sub(d[0], dv.mul(node, d[1])), 1 / a[1])
+    if op == "fract":
+        return d[0]
+    if op == "abs":
+        return None if d[0] is None else select(a[0] < 0, -d[0], d[0])
+    if op in ("minimum", "maximum"):
+        picks_a = a[0] <= a[1] if op == "minimum" else a[0] >= a[1]
+        return select(picks_a, _zero_if_none(d[0]), _zero_if_none(d[1]))
+    if op == "clamp":
+        inner = select(a[0] > a[2], _zero_if_none(d[2]), _zero_if_none(d[0]))
+        return select(a[0] < a[1], _zero_if_none(d[1]), inner)
+    if op == "select":
+        return select(a[0], _zero_if_none(d[1]), _zero_if_none(d[2]))
+    if op == "mix":  # a' + (b' - a') t + (b - a) t'
+        da, db, dt = d
+        return dv.add(dv.add(da, dv.mul(dv.sub(db, da), a[2])), dv.mul(a[1] - a[0], dt))
+    if op == "smoothstep":  # 6 t (1 - t) t', t the clamped (x - e0) / (e1 - e0)
+        e0, e1, x = a
+        de0, de1, dx = d
+        width = e1 - e0
+        t = clamp((x - e0) / width, 0.0, 1.0)
+        raw = dv.sub(dv.sub(dx, de0), dv.mul((x - e0) / width, dv.sub(de1, de0)))
+        return dv.mul(6.0 * t * (1.0 - t) / width, raw)
+    if op == "pow":  # a^b (b' ln a + b a' / a)
+        da, db = d
+        term_a = dv.mul(a[1] * Op("pow", (a[0], a[1] - 1.0)), da)
+        term_b = dv.mul(node * log(a[0]), db)
+        return dv.add(term_a, term_b)
+    rule = _UNARY[op]
+    return dv.mul(rule(a[0], node), d[0])
+
+
+# d/da of f(a), given a and f(a)
+_UNARY: dict[str, Callable[[Field, Field], Field]] = {
+    "sin": lambda a, f: cos(a),
+    "cos": lambda a, f: -sin(a),
+    "tan": lambda a, f: 1.0 + f * f,
+    "sqrt": lambda a, f: 0.5 / f,
+    "exp": lambda a, f: f,
+    "log": lambda a, f: 1.0 / a,
+}
+_PIECEWISE_CONSTANT = frozenset({"floor", "lt", "le", "gt", "ge", "step"})
 
 
 def _field_like(value: object) -> bool:
