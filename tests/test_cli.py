@@ -86,11 +86,16 @@ def test_gallery_renders_every_panel_and_an_index(tmp_path, capsys):
 
     assert cli.main(["gallery", "--out", str(tmp_path), "--size", "32"]) == 0
     names = [p.stem for p in panels()]
-    assert len(names) == 18
+    assert len(names) == 26
     for name in names:
         img = read_image(tmp_path / f"{name}.png")
-        assert img.shape[:2] == (32, 32)
+        # materials: the base colour beside the normal map, in colour
+        assert img.shape[:2] == ((32, 64) if "_material_" in name else (32, 32))
         assert img.max() > img.min()  # not blank
+        if "_material_" in name:
+            colour, normal = img[:, :32].astype(float), img[:, 32:].astype(float)
+            assert np.ptp(colour, axis=-1).max() > 0  # not grey
+            assert abs(normal[..., 2].mean() - 255) < abs(normal[..., 0].mean() - 255)  # z up
     index = (tmp_path / "index.html").read_text()
     for title in (
         "Pure noise",
@@ -111,11 +116,12 @@ def test_gallery_renders_every_panel_and_an_index(tmp_path, capsys):
         "Voronoi cell colours",
         "Manhattan and Chebyshev cells",
         "Cellular fBm",
+        *(f"Material: {m.replace('_', ' ')}" for m in tl.materials.LIBRARY),
     ):
         assert title in index
     assert " ms" in index
     out = capsys.readouterr().out
-    assert "[18/18]" not in out and "wrote 18 panels" in out  # piped: the result line only
+    assert "[26/26]" not in out and "wrote 26 panels" in out  # piped: the result line only
     assert not list(tmp_path.glob(".*tmp"))
 
 

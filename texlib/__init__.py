@@ -13,7 +13,7 @@ device installed from PyPI) or any other OpenCL device.
 
 from __future__ import annotations
 
-from . import filters, io, raster, resample
+from . import filters, io, materials, raster, resample
 from ._runtime.context import clear_caches
 from .colour import blend, curve, levels, linear_to_srgb, ramp, remap, srgb_to_linear
 from .errors import (
@@ -67,6 +67,7 @@ from .graph import (
     tan,
     where,
 )
+from .graph.derivatives import gradient
 from .image import (
     Border,
     box,
@@ -81,6 +82,8 @@ from .image import (
     sobel,
 )
 from .raster import fill_polygon, fill_triangles, seed_fill
+from .surface import ambient_occlusion, curvature, normal_map
+from .surface.material import Material, material
 
 __version__ = "0.1.0"
 
@@ -94,8 +97,10 @@ __all__ = [
     "GraphError",
     "InvalidArgumentError",
     "KernelBuildError",
+    "Material",
     "MissingFileError",
     "TexlibError",
+    "ambient_occlusion",
     "bands",
     "blend",
     "box",
@@ -104,6 +109,7 @@ __all__ = [
     "clear_caches",
     "coords",
     "cos",
+    "curvature",
     "curve",
     "directional_warp",
     "exp",
@@ -114,17 +120,21 @@ __all__ = [
     "floor",
     "fract",
     "gaussian",
+    "gradient",
     "io",
     "laplacian",
     "levels",
     "linear_to_srgb",
     "log",
     "marble",
+    "material",
+    "materials",
     "maximum",
     "median",
     "minimum",
     "mipmaps",
     "mix",
+    "normal_map",
     "perlin",
     "planar_uv",
     "precompile",

@@ -14,6 +14,7 @@ from .errors import InvalidArgumentError
 
 if TYPE_CHECKING:
     from .graph.field import Field
+    from .surface.material import Material
 
 __all__ = ["main"]
 
@@ -112,16 +113,28 @@ def _square_cells(
 
 def cmd_render(args: argparse.Namespace) -> int:
     """Render the field a Python file defines."""
-    from .gallery import build_progress
+    from .gallery import build_progress, render_panel
     from .graph.precompile import precompile
     from .io import write_image
+    from .surface.material import Material
 
-    field = _load_user_field(args.file, args.traceback)
+    subject = _load_user_field(args.file, args.traceback)
     report = _reporter(args)
-    precompile([field], precision=args.precision, jobs=1, progress=build_progress(report))
+    kernel = subject.render_field() if isinstance(subject, Material) else subject
+    if kernel is not None:
+        precompile([kernel], precision=args.precision, jobs=1, progress=build_progress(report))
     region = _square_cells(args.size, args.region, args.stretch)
     start = time.perf_counter()
-    if args.tiled or args.pyramid:
+    if isinstance(subject, Material):
+        if args.tiled or args.pyramid:
+            raise InvalidArgumentError(
+                "a material renders to a plain image (its colour beside its normal map); "
+                "save its maps with Material.save"
+            )
+        field: Field | None = None
+    else:
+        field = subject
+    if field is not None and (args.tiled or args.pyramid):
         from .io import write_tiled
 
         if args.bits is not None:
@@ -141,7 +154,7 @@ def cmd_render(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(f"wrote {args.output} ({args.size[1]}x{args.size[0]} {what}, {seconds:.1f} s)")
         return 0
-    image = field.render(args.size, region=region, precision=args.precision)
+    image = render_panel(subject, args.size, region=region, precision=args.precision)
     seconds = time.perf_counter() - start
     write_image(args.output, image, bits=args.bits)
     if not args.quiet:
@@ -153,13 +166,15 @@ class UserFileError(Exception):
     """An error in the user's field file, already worded for the terminal."""
 
 
-def _load_user_field(path: str, traceback_wanted: bool) -> Field:
-    """Run the user's Python file and return its ``field``; its own errors are reported at
-    its own line (``--traceback`` lets them through whole)."""
+def _load_user_field(path: str, traceback_wanted: bool) -> Field | Material:
+    """Run the user's Python file and return its ``material`` if it defines one, else its
+    ``field``; its own errors are reported at its own line (``--traceback`` lets them
+    through whole)."""
     import runpy
     import traceback
 
     from .gallery import field_of
+    from .surface.material import Material
 
     source = Path(path)
     if not source.exists():
@@ -182,6 +197,9 @@ def _load_user_field(path: str, traceback_wanted: bool) -> Field:
         where = f"{path}:{frames[-1].lineno}" if frames else str(path)
         shown = f"\n    {frames[-1].line}" if frames and frames[-1].line else ""
         raise UserFileError(f"{where}: {type(err).__name__}: {err}{shown}") from None
+    material = namespace.get("material")
+    if isinstance(material, Material):
+        return material
     return field_of(namespace, path)
 
 

@@ -1,7 +1,9 @@
 """The gallery: render every panel script and write an index page.
 
 A panel is a Python script in ``gallery/`` that defines ``field`` (a :class:`~texlib.Field`
-with values in [0, 1]); its docstring's first line is the title, the rest its definition.
+with values in [0, 1], grey or colour) or ``material`` (a :class:`~texlib.Material`, shown
+as its base colour beside its normal map); its docstring's first line is the title, the
+rest its definition.
 Scripts are found in the installed package (``texlib/gallery``) or in a checkout's
 ``gallery/`` folder.
 """
@@ -21,12 +23,13 @@ from typing import TYPE_CHECKING
 from .errors import InvalidArgumentError, MissingFileError
 from .graph.field import Field
 from .graph.precompile import precompile
-from .io import write_image
+from .io import encode_srgb, write_image
+from .surface.material import Material
 
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["Panel", "build_gallery", "gallery_dir", "load_field", "panels"]
+__all__ = ["Panel", "build_gallery", "gallery_dir", "load_field", "panels", "render_panel"]
 
 
 def gallery_dir() -> Path:
@@ -39,16 +42,44 @@ def gallery_dir() -> Path:
     raise MissingFileError(f"gallery scripts not found in {repo} or {installed}")
 
 
-def load_field(path: str | os.PathLike[str]) -> tuple[Field, str]:
-    """Run the script at ``path`` and return ``(field, docstring)``.
+def load_field(path: str | os.PathLike[str]) -> tuple[Field | Material, str]:
+    """Run the script at ``path`` and return ``(subject, docstring)``: its ``material`` if
+    it defines one, else its ``field``.
 
     Raises
     ------
     ValueError
-        If the script defines no ``field`` that is a texlib Field.
+        If the script defines neither a Material ``material`` nor a Field ``field``.
     """
     namespace = runpy.run_path(str(path), run_name="__texlib_panel__")
-    return field_of(namespace, path), (namespace.get("__doc__") or "").strip()
+    doc = (namespace.get("__doc__") or "").strip()
+    material = namespace.get("material")
+    if isinstance(material, Material):
+        return material, doc
+    return field_of(namespace, path), doc
+
+
+def _kernel_field(subject: Field | Material) -> Field | None:
+    """The field whose kernel renders the panel (for precompiling)."""
+    return subject.render_field() if isinstance(subject, Material) else subject
+
+
+def render_panel(
+    subject: Field | Material,
+    shape: tuple[int, int],
+    *,
+    region: tuple[float, float, float, float] | None = None,
+    precision: str = "float32",
+) -> np.ndarray:
+    """The panel's image: a field's render, or a material's sRGB-encoded base colour beside
+    its normal map (``(rows, 2 cols, 3)``)."""
+    import numpy as np
+
+    if not isinstance(subject, Material):
+        return subject.render(shape, region=region, precision=precision)
+    maps = subject.render(shape, region=region)
+    colour = encode_srgb(maps["base_color"]).astype(np.float32)
+    return np.concatenate([colour, maps["normal"]], axis=1)
 
 
 def field_of(namespace: dict[str, object], path: str | os.PathLike[str]) -> Field:
@@ -82,6 +113,7 @@ class Panel:
     expression: str
     image: str
     seconds: float
+    wide: bool = False  #: two squares side by side (a material's colour and normal map)
 
 
 def build_progress(
@@ -136,12 +168,13 @@ def build_gallery(
     out.mkdir(parents=True, exist_ok=True)
     scripts = panels()
     loaded = [load_field(script) for script in scripts]
-    precompile([field for field, _ in loaded], jobs=jobs, progress=build_progress(progress))
+    kernels = [f for f in (_kernel_field(subject) for subject, _ in loaded) if f is not None]
+    precompile(kernels, jobs=jobs, progress=build_progress(progress))
     done = []
-    for i, (script, (field, doc)) in enumerate(zip(scripts, loaded, strict=True), 1):
+    for i, (script, (subject, doc)) in enumerate(zip(scripts, loaded, strict=True), 1):
         title, _, definition = doc.partition("\n")
         start = time.perf_counter()
-        image = field.render((size, size))
+        image = render_panel(subject, (size, size))
         seconds = time.perf_counter() - start
         name = script.stem
         write_image(out / f"{name}.png", image)
@@ -150,9 +183,10 @@ def build_gallery(
                 name,
                 title.strip(),
                 " ".join(definition.split()),
-                field.describe(),
+                _describe(subject),
                 f"{name}.png",
                 seconds,
+                wide=isinstance(subject, Material),
             )
         )
         if progress:
@@ -160,6 +194,12 @@ def build_gallery(
     write_image(out / "contact_sheet.png", _contact_sheet([out / p.image for p in done]))
     _write_text(out / "index.html", _index_html(done, size))
     return done
+
+
+def _describe(subject: Field | Material) -> str:
+    if isinstance(subject, Material):
+        return f"material(base_color={subject.base_color.describe()}, ...)"
+    return subject.describe()
 
 
 def _contact_sheet(
@@ -186,8 +226,9 @@ def _contact_sheet(
 
 def _index_html(done: Sequence[Panel], size: int) -> str:
     cards = "\n".join(
-        f"""  <figure>
-    <img src="{html.escape(p.image)}" width="256" height="256" alt="{html.escape(p.title)}">
+        f"""  <figure{' class="wide"' if p.wide else ""}>
+    <img src="{html.escape(p.image)}" width="{512 if p.wide else 256}" height="256"
+      alt="{html.escape(p.title)}">
     <figcaption><b>{html.escape(p.title)}</b><br>{html.escape(p.definition)}<br>
     <code>{html.escape(p.expression)}</code><br>
     {size}x{size} in {p.seconds * 1e3:.1f} ms</figcaption>
@@ -197,10 +238,12 @@ def _index_html(done: Sequence[Panel], size: int) -> str:
     return f"""<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>texlib gallery</title>
 <style>body{{font-family:sans-serif;margin:2em}} figure{{display:inline-block;width:280px;
-vertical-align:top;margin:0 1em 2em 0}} code{{font-size:75%}}</style></head>
+vertical-align:top;margin:0 1em 2em 0}} figure.wide{{width:536px}}
+code{{font-size:75%}}</style></head>
 <body><h1>texlib gallery</h1>
-<p>The noise and formula panels of the lecture notes (docs/lectures.md), each rendered by
-one fused OpenCL kernel; times are one {size}x{size} render after the kernel was built.</p>
+<p>The noise and formula panels of the lecture notes (docs/lectures.md), then texlib's
+materials (base colour beside the normal map), each rendered by one fused OpenCL kernel;
+times are one {size}x{size} render after the kernel was built.</p>
 {cards}
 </body></html>
 """

@@ -157,7 +157,7 @@ def write_image(
     stored = allowed[bits]
     label = _colorspace_label(colorspace, stored)
     if colorspace == "linear" and np.dtype(stored).kind == "u":
-        pixels = _encode_srgb(pixels)
+        pixels = encode_srgb(pixels)
     data = np.ascontiguousarray(_convert(pixels, stored))
 
     if not path.parent.is_dir():
@@ -374,7 +374,7 @@ def _colorspace_label(colorspace: object, stored: type[np.generic]) -> str | Non
     return "sRGB"
 
 
-def _encode_srgb(pixels: np.ndarray) -> np.ndarray:
+def encode_srgb(pixels: np.ndarray) -> np.ndarray:
     """Linear values (floats in [0, 1], or integers over their maximum) to the sRGB
     encoding, in float64; alpha (the 2nd of 2 or 4th of 4 channels) is kept."""
     values = pixels.astype(np.float64)
