@@ -163,3 +163,119 @@ def test_remap_levels_and_curve_equal_their_formulas():
         tl.remap(x, (1, 1))
     with pytest.raises(TypeError, match="points"):
         tl.curve(x, [(0.1, 0.2, 0.3)])
+
+
+# -- B-spline ramps, Oklab blending, HSV adjustments -----------------------------------------
+
+
+def _bspline_reference(t, positions, colours):
+    """Uniform cubic B-spline of the colours per segment (ends repeated), float64."""
+    c = np.array([colours[0], *colours, colours[-1]], dtype=np.float64)
+    p = np.array(positions, dtype=np.float64)
+    i = np.clip(np.searchsorted(p, t, side="right") - 1, 0, len(p) - 2)
+    s = np.clip((t - p[i]) / (p[i + 1] - p[i]), 0, 1)[..., None]
+    basis = [
+        (1 - s) ** 3 / 6,
+        (3 * s**3 - 6 * s**2 + 4) / 6,
+        (-3 * s**3 + 3 * s**2 + 3 * s + 1) / 6,
+        s**3 / 6,
+    ]
+    return sum(b * c[i + k] for k, b in enumerate(basis))
+
+
+def test_bspline_ramp_matches_the_reference():
+    positions = [0.1, 0.3, 0.35, 0.8, 0.9]
+    colours = [(1, 0, 0), (0, 1, 0), (0, 0, 1), (1, 1, 0), (0.2, 0.2, 0.2)]
+    x, _ = tl.coords()
+    got = tl.ramp(x, list(zip(positions, colours, strict=True)), interp="bspline").render(SHAPE)
+    assert_allclose(got, _bspline_reference(_x(), positions, colours), atol=ATOL)
+
+
+def test_bspline_ramp_is_smooth_across_stops():
+    x, _ = tl.coords()
+    r = tl.ramp(x, [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], interp="bspline")
+    v = r.render((1, 4001), precision="float64", dtype=np.float64)[0]
+    second = np.diff(v, 2)
+    assert np.abs(np.diff(second)).max() < 1e-6  # C2: no jump in the second difference
+
+
+def _oklab_reference(rgb):
+    m1 = np.array(
+        [
+            [0.4122214708, 0.5363325363, 0.0514459929],
+            [0.2119034982, 0.6806995451, 0.1073969566],
+            [0.0883024619, 0.2817188376, 0.6299787005],
+        ]
+    )
+    m2 = np.array(
+        [
+            [0.2104542553, 0.7936177850, -0.0040720468],
+            [1.9779984951, -2.4285922050, 0.4505937099],
+            [0.0259040371, 0.7827717662, -0.8086757660],
+        ]
+    )
+    return np.cbrt(rgb @ m1.T) @ m2.T
+
+
+def test_oklab_ramp_blends_in_oklab_and_keeps_the_stops():
+    a, b = np.array([0.9, 0.1, 0.05]), np.array([0.05, 0.3, 0.8])
+    x, _ = tl.coords()
+    r = tl.ramp(x, [(0.0, tuple(a)), (1.0, tuple(b))], space="oklab")
+    got = r.render(SHAPE).astype(np.float64)
+    s = _x()[..., None]
+    want_lab = _oklab_reference(a) * (1 - s) + _oklab_reference(b) * s
+    assert_allclose(_oklab_reference(np.clip(got, 0, None)), want_lab, atol=2e-5)
+    ends = tl.ramp(x, [(0.0, tuple(a)), (1.0, tuple(b))], space="oklab").sample([-1.0, 2.0], [0, 0])
+    assert_allclose(ends, [a, b], atol=2e-5)
+    # a field colour converts in the kernel, to the same colour
+    field_stop = tl.stack(0.9 + 0 * x, 0.1, 0.05)
+    mixed = tl.ramp(x, [(0.0, field_stop), (1.0, tuple(b))], space="oklab").render(SHAPE)
+    assert_allclose(mixed, got, atol=2e-5)
+
+
+def test_oklab_ramps_need_rgb_stops():
+    x, _ = tl.coords()
+    with pytest.raises(ValueError, match="3-channel"):
+        tl.ramp(x, [(0, 0.0), (1, 1.0)], space="oklab")
+    with pytest.raises(ValueError, match="space"):
+        tl.ramp(x, [(0, 0.0), (1, 1.0)], space="lab")
+
+
+def _random_rgb():
+    rng = np.random.default_rng(42)
+    img = rng.random((24, 24, 3)).astype(np.float32)
+    img[0, :3] = 0.5  # greys: hue 0, saturation 0
+    img[1, :3] = 0.0  # black
+    img[2, 0], img[2, 1], img[2, 2] = (1, 0, 0), (0, 1, 0), (0, 0, 1)
+    img[3, 0], img[3, 1] = (1, 1, 0), (1, 0, 1)  # ties between the largest channels
+    return img
+
+
+def test_rgb_to_hsv_matches_scikit_image():
+    from skimage.color import rgb2hsv
+
+    img = _random_rgb()
+    got = tl.rgb_to_hsv(tl.texture(img, mode="nearest")).render(img.shape[:2])
+    assert_allclose(got, rgb2hsv(img.astype(np.float64)), atol=ATOL)
+
+
+def test_hsv_adjust_matches_scikit_image():
+    from skimage.color import hsv2rgb, rgb2hsv
+
+    img = _random_rgb()
+    for hue, saturation, value in ((0.3, 0.7, 0.9), (-1.25, 1.5, 1.0), (0.5, 0.0, 0.5)):
+        got = tl.hsv_adjust(
+            tl.texture(img, mode="nearest"), hue=hue, saturation=saturation, value=value
+        ).render(img.shape[:2])
+        hsv = rgb2hsv(img.astype(np.float64))
+        hsv[..., 0] = (hsv[..., 0] + hue) % 1.0
+        hsv[..., 1] = np.clip(hsv[..., 1] * saturation, 0, 1)
+        hsv[..., 2] *= value
+        assert_allclose(got, hsv2rgb(hsv), atol=5e-6)
+
+
+def test_hsv_adjust_refuses_bad_arguments():
+    with pytest.raises(ValueError, match="saturation"):
+        tl.hsv_adjust("#ff0000", saturation=-1)
+    with pytest.raises(ValueError, match="3 channels"):
+        tl.hsv_adjust(0.5)

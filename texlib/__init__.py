@@ -15,7 +15,19 @@ from __future__ import annotations
 
 from . import filters, io, materials, raster, resample
 from ._runtime.context import clear_caches
-from .colour import blend, curve, levels, linear_to_srgb, ramp, remap, srgb_to_linear
+from .colour import (
+    blend,
+    curve,
+    hsv_adjust,
+    hsv_to_rgb,
+    levels,
+    linear_to_srgb,
+    normalize,
+    ramp,
+    remap,
+    rgb_to_hsv,
+    srgb_to_linear,
+)
 from .errors import (
     AllocationError,
     ArgumentTypeError,
@@ -67,6 +79,7 @@ from .graph import (
     tan,
     where,
 )
+from .graph.bounds import bounds
 from .graph.derivatives import gradient
 from .image import (
     Border,
@@ -103,6 +116,7 @@ __all__ = [
     "ambient_occlusion",
     "bands",
     "blend",
+    "bounds",
     "box",
     "bricks",
     "clamp",
@@ -121,6 +135,8 @@ __all__ = [
     "fract",
     "gaussian",
     "gradient",
+    "hsv_adjust",
+    "hsv_to_rgb",
     "io",
     "laplacian",
     "levels",
@@ -135,6 +151,7 @@ __all__ = [
     "mipmaps",
     "mix",
     "normal_map",
+    "normalize",
     "perlin",
     "planar_uv",
     "precompile",
@@ -143,6 +160,7 @@ __all__ = [
     "remap",
     "resample",
     "resize_bilinear",
+    "rgb_to_hsv",
     "ridged",
     "sample_bilinear",
     "seed_fill",

@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 from .._runtime.validate import check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph import ops
+from ..graph.bounds import bounds
 from ..graph.field import Field
 from .ramp import ramp
 
-__all__ = ["curve", "levels", "remap"]
+__all__ = ["curve", "levels", "normalize", "remap"]
 
 
 def _pair(name: str, value: object) -> tuple[float, float]:
@@ -36,6 +38,41 @@ def remap(f: object, source: object, target: object = (0.0, 1.0)) -> Field:
     if lo == hi:
         raise InvalidArgumentError(f"source must be a range with low != high, got {source!r}")
     return (ops.as_field(f, "f") - lo) * ((b - a) / (hi - lo)) + a
+
+
+def normalize(f: object) -> Field:
+    """``f`` mapped onto [0, 1] by the bounds its graph proves (:func:`texlib.bounds`), per
+    channel: ``(f - low) / (high - low)``.
+
+    The bounds are a proof, not the extremes a render happens to reach: the fBm of Perlin
+    noise is proven within [-1, 1] (a weighted mean of octaves in [-1, 1]) but its values
+    seldom leave [-0.6, 0.6], so ``normalize`` maps it to about [0.2, 0.8] and never
+    outside [0, 1]. For a render's own extremes, remap by its min and max instead.
+
+    Raises
+    ------
+    texlib.InvalidArgumentError
+        If a channel has no finite bounds (it passes coordinates through, say) or a
+        constant one.
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> n = tl.perlin(scale=4, seed=1)
+    >>> tl.bounds(n), tl.bounds(tl.normalize(3 * n + 1))
+    ([(-1.0, 1.0)], [(0.0, 1.0)])
+    """
+    field = ops.as_field(f, "f")
+    channels = []
+    for k, (lo, hi) in enumerate(bounds(field)):
+        if not (math.isfinite(lo) and math.isfinite(hi)) or lo == hi:
+            raise InvalidArgumentError(
+                f"f: channel {k} has no finite, non-constant bounds to normalize by "
+                f"(proven: [{lo}, {hi}]); use remap(f, (low, high)) with bounds you know"
+            )
+        channel = field if field.channels == 1 else field[k]
+        channels.append((channel - lo) * (1.0 / (hi - lo)))
+    return channels[0] if len(channels) == 1 else ops.stack(*channels)
 
 
 def levels(

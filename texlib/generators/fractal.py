@@ -14,7 +14,7 @@ from .._runtime.validate import check_int, check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.codegen import Emitter, Val
 from ..graph.derivatives import Jet, chain
-from ..graph.field import Arity, Field, Packed, Refs, RowFusion
+from ..graph.field import Arity, Field, Interval, Packed, Refs, RowFusion
 from ..graph.ops import clamp, coords
 from .lattice import Generator, jet_of
 
@@ -94,6 +94,11 @@ class Fractal(Field):
             em.line(f"    {out} = acc{r} / o.norm;")
         em.line("}")
         return [Val("real", (out,)) for out in outs]
+
+    def interval(
+        self, inputs: Sequence[Sequence[tuple[float, float]]]
+    ) -> list[tuple[float, float]]:
+        return [fractal_range(self.kind, self.base.value_range())]
 
     def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
         if self.base.derivative_rule() == "zero" or all(di is None for di in d):
@@ -192,6 +197,27 @@ class FractalJet(Jet):
 
     def describe(self) -> str:
         return f"jet({self.fractal.describe()})"
+
+    def interval(
+        self, inputs: Sequence[Sequence[tuple[float, float]]]
+    ) -> list[tuple[float, float]]:
+        value = fractal_range(self.fractal.kind, self.fractal.base.value_range())
+        return [value] + [(-math.inf, math.inf)] * self.fractal.base.dims
+
+
+def fractal_range(kind: str, base: Interval) -> Interval:
+    """The range of a fractal sum of octaves in ``base``: a weighted mean (positive weights
+    summing to 1) of the octaves' terms, so within their range: the base's for fbm, |base|'s
+    for turbulence, ``[min(0, s_lo), s_hi]`` for ridged (``s = 1 - |n|`` times weights in
+    [0, 1])."""
+    lo, hi = base
+    magnitude = (0.0 if lo <= 0 <= hi else min(abs(lo), abs(hi)), max(abs(lo), abs(hi)))
+    if kind == "fbm":
+        return base
+    if kind == "turbulence":
+        return magnitude
+    ridge = (1.0 - magnitude[1], 1.0 - magnitude[0])
+    return (min(0.0, ridge[0]), ridge[1])
 
 
 # the smallest normal float32, and the largest gain**(octaves - 1) whose amplitudes, scaled
@@ -296,8 +322,13 @@ def fbm(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float 
     Returns
     -------
     Field
-        1 channel, in the base's range ([-1, 1] for perlin and value noise); the sum of
-        amplitudes divides, so the range does not grow with the octave count.
+        1 channel. A weighted mean of the octaves (the sum of amplitudes divides), so it is
+        bounded by the base's range ([-1, 1] for perlin and value noise: ``f.bounds()``)
+        whatever the octave count, but it spans far less, as the octaves seldom align:
+        8 octaves of 2D Perlin measured in [-0.50, 0.59] over a 1024^2 render, standard
+        deviation 0.17 (against the base's 0.305). Map it to [0, 1] by its proven bounds
+        with :func:`texlib.normalize` (about [0.25, 0.8]) or by levels you choose with
+        :func:`texlib.remap`.
 
     Notes
     -----
@@ -320,8 +351,9 @@ def turbulence(
 ) -> Field:
     """Turbulence, the lecture notes' "inflected" noise: ``sum_k gain**k |n_k| / sum_k gain**k``.
 
-    Same octaves as :func:`fbm`; ``octaves=1`` is ``|noise|``. Returns a 1-channel field in
-    [0, 1] (for signed bases in [-1, 1]). The lecture notes' "Inflected Perlin" panels
+    Same octaves as :func:`fbm`; ``octaves=1`` is ``|noise|``. Returns a 1-channel field
+    bounded by [0, 1] for signed bases in [-1, 1] (a weighted mean of ``|n_k|``; its values
+    stay well below 1). The lecture notes' "Inflected Perlin" panels
     (docs/lectures.md, Noise).
 
     Examples
@@ -338,8 +370,8 @@ def ridged(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: flo
 
     ``s_k = 1 - |n_k|``; ``r_0 = s_0``; ``r_k = s_k * clamp(2 r_{k-1}, 0, 1)`` (Musgrave's
     weighting: fine ridges only where coarser ones are high); the result is
-    ``sum_k gain**k r_k / sum_k gain**k``, a 1-channel field in [0, 1] (for signed bases in
-    [-1, 1]). Same octaves as :func:`fbm`. The lecture notes' "Ridged Perlin" panels
+    ``sum_k gain**k r_k / sum_k gain**k``, a 1-channel field bounded by [0, 1] for signed
+    bases in [-1, 1] (``f.bounds()``). Same octaves as :func:`fbm`. The lecture notes' "Ridged Perlin" panels
     (docs/lectures.md, Noise); Musgrave's ridged multifractal ("Texturing and Modeling: A
     Procedural Approach").
 

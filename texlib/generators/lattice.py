@@ -7,13 +7,14 @@ square: the lecture notes' ``noise(5x, 5y)`` is ``perlin(scale=5)``).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 from .._runtime.validate import check_int, check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.codegen import Emitter, Val
 from ..graph.derivatives import Jet, chain
-from ..graph.field import Arity, Field, Packed, Refs
+from ..graph.field import Arity, Field, Interval, Packed, Refs
 from ..graph.ops import as_field, coords
 
 __all__ = [
@@ -165,6 +166,15 @@ class Generator(Field):
         jet = jet_of(self, LatticeJet)
         return chain([jet[1 + a] for a in range(self.dims)], d)
 
+    def value_range(self) -> Interval:
+        """The documented range of the generator's values."""
+        return (0.0, 1.0) if self.kind == "white" else (-1.0, 1.0)
+
+    def interval(
+        self, inputs: Sequence[Sequence[tuple[float, float]]]
+    ) -> list[tuple[float, float]]:
+        return [self.value_range()] * self.channels
+
     def describe(self) -> str:
         extra = ", tileable=True" if self.tileable else ""
         return f"{self.kind}(scale={self.scale:g}, seed={self.seed}{extra})"
@@ -212,6 +222,11 @@ class LatticeJet(Jet):
         value, names = gen.jet_exprs(em, pos, refs.uints[0], period, refs.reals[1:])
         partials = (em.declare("real", f"{n} * (real_t){scale}") for n in names)
         return Val("real", (value, *partials))
+
+    def interval(
+        self, inputs: Sequence[Sequence[tuple[float, float]]]
+    ) -> list[tuple[float, float]]:
+        return [self.generator.value_range()] + [(-math.inf, math.inf)] * self.generator.dims
 
     def describe(self) -> str:
         return f"jet({self.generator.describe()})"

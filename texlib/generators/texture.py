@@ -54,6 +54,16 @@ class Texture(Field):
         )
         return Val("real", tuple(f"{out}[{k}]" for k in range(channels)))
 
+    def interval(
+        self, inputs: Sequence[Sequence[tuple[float, float]]]
+    ) -> list[tuple[float, float]]:
+        # bilinear taps are convex weights of texels (and of cval, outside the image)
+        planes = self.image.reshape(-1, self.image.shape[2]).astype(np.float64)
+        lows, highs = np.nanmin(planes, axis=0), np.nanmax(planes, axis=0)
+        if self.mode == Border.CONSTANT:
+            lows, highs = np.minimum(lows, self.cval), np.maximum(highs, self.cval)
+        return [(float(lo), float(hi)) for lo, hi in zip(lows, highs, strict=True)]
+
     def describe(self) -> str:
         rows, cols, channels = self.image.shape
         return f"texture({rows}x{cols}x{channels}, mode={self.mode.name.lower()!r})"

@@ -7,13 +7,14 @@ the header of ``kernels/voronoi/cells.cl``), so full jitter costs no artefacts.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from enum import IntEnum
 
 from .._runtime.validate import check_choice, check_real
 from ..errors import InvalidArgumentError
 from ..graph.codegen import Emitter, Val
-from ..graph.field import Field, Refs, RowFusion
+from ..graph.field import Field, Interval, Refs, RowFusion
 from .lattice import Generator, check_at, check_lattice
 
 __all__ = ["VoronoiMetric", "VoronoiOutput", "voronoi"]
@@ -86,6 +87,26 @@ class Voronoi(Generator):
         # cell values, ids and site positions are constant within each cell
         constant = (VoronoiOutput.CELL_VALUE, VoronoiOutput.CELL_ID, VoronoiOutput.POSITION)
         return "zero" if self.output in constant else "numeric"
+
+    def value_range(self) -> Interval:
+        # a point's own cell holds a site within (1 + jitter) / 2 of it on each axis, which
+        # bounds F1 (and smooth F1, a smooth minimum below it) under each metric
+        jitter, exponent, _ = self.extra
+        reach = (1.0 + jitter) / 2
+        norms = {
+            VoronoiMetric.EUCLIDEAN: math.sqrt(2.0),
+            VoronoiMetric.MANHATTAN: 2.0,
+            VoronoiMetric.CHEBYSHEV: 1.0,
+            VoronoiMetric.MINKOWSKI: 2.0 ** (1.0 / exponent),
+        }
+        f1 = norms[self.metric] * reach
+        return {
+            VoronoiOutput.F1: (0.0, f1),
+            VoronoiOutput.SMOOTH_F1: (-math.inf, f1),
+            VoronoiOutput.CELL_VALUE: (0.0, 1.0),
+            VoronoiOutput.CELL_ID: (0.0, float(2**24 - 1)),
+            VoronoiOutput.POSITION: (0.0, 1.0) if self.tileable else (-math.inf, math.inf),
+        }.get(self.output, (0.0, math.inf))
 
     def call(self, positions: Sequence[str], seed: str, period: str, extra: Sequence[str]) -> str:
         jitter, exponent, smoothness = extra

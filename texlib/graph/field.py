@@ -47,7 +47,10 @@ if TYPE_CHECKING:
     from .._runtime.context import ContextArg
     from .codegen import Emitter, Val
 
-__all__ = ["Arity", "Field", "Packed", "Refs", "RowFusion"]
+__all__ = ["Arity", "Field", "Interval", "Packed", "Refs", "RowFusion"]
+
+#: a proven ``(low, high)`` of one channel (:mod:`texlib.graph.bounds`)
+Interval = tuple[float, float]
 
 
 @dataclass(frozen=True)
@@ -146,6 +149,19 @@ class Field:
         from .derivatives import numeric
 
         return numeric(self, d, self.derivative_step)
+
+    def interval(
+        self, inputs: Sequence[Sequence[tuple[float, float]]]
+    ) -> list[tuple[float, float]]:
+        """The ``(low, high)`` of each channel, given the inputs' (interval arithmetic:
+        :mod:`texlib.graph.bounds`); the default proves nothing (infinite bounds)."""
+        return [(-float("inf"), float("inf"))] * self.channels
+
+    def bounds(self) -> list[tuple[float, float]]:
+        """The proven ``(low, high)`` of each channel (see :func:`texlib.bounds`)."""
+        from .bounds import bounds
+
+        return bounds(self)
 
     def gradient(self) -> tuple[Field, Field]:
         """``(df/dx, df/dy)`` in texture units (see :func:`texlib.gradient`)."""

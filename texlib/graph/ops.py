@@ -18,6 +18,7 @@ from typing import TypeGuard
 
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from . import derivatives as dv
+from .bounds import Interval, op_interval, powi_interval
 from .codegen import Emitter, Val
 from .field import Arity, Field, Packed, Refs
 
@@ -133,6 +134,9 @@ class Const(Field):
     def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
         return None
 
+    def interval(self, inputs: Sequence[Sequence[Interval]]) -> list[Interval]:
+        return [(self.value, self.value)]
+
     def describe(self) -> str:
         return repr(self.value)
 
@@ -221,6 +225,9 @@ class Op(Field):
     def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
         return _op_derivative(self, d)
 
+    def interval(self, inputs: Sequence[Sequence[Interval]]) -> list[Interval]:
+        return [op_interval(self.op, [i[k % len(i)] for i in inputs]) for k in range(self.channels)]
+
     def describe(self) -> str:
         parts = [c.describe() for c in self.inputs]
         if self.op in _SYMBOLS:
@@ -248,6 +255,9 @@ class Stack(Field):
         pairs = zip(self.inputs, d, strict=True)
         return Stack([dv.zero_like(f) if di is None else di for f, di in pairs])
 
+    def interval(self, inputs: Sequence[Sequence[Interval]]) -> list[Interval]:
+        return [i for channels in inputs for i in channels]
+
     def describe(self) -> str:
         return f"stack({', '.join(c.describe() for c in self.inputs)})"
 
@@ -270,6 +280,9 @@ class Channels(Field):
     def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
         (di,) = d
         return None if di is None else Channels(di, self.indices)
+
+    def interval(self, inputs: Sequence[Sequence[Interval]]) -> list[Interval]:
+        return [inputs[0][i] for i in self.indices]
 
     def describe(self) -> str:
         picked = self.indices[0] if len(self.indices) == 1 else list(self.indices)
@@ -315,6 +328,9 @@ class PowInt(Field):
             return None
         lower = self.inputs[0] if n == 1 else PowInt(self.inputs[0], n - 1)
         return dv.mul(lower * float(n), d[0])
+
+    def interval(self, inputs: Sequence[Sequence[Interval]]) -> list[Interval]:
+        return [powi_interval(i, self.exponent) for i in inputs[0]]
 
     def describe(self) -> str:
         return f"({self.inputs[0].describe()} ** {self.exponent})"
