@@ -29,7 +29,15 @@ from .surface.material import Material
 if TYPE_CHECKING:
     import numpy as np
 
-__all__ = ["Panel", "build_gallery", "gallery_dir", "load_field", "panels", "render_panel"]
+__all__ = [
+    "Panel",
+    "build_gallery",
+    "gallery_dir",
+    "kernel_of",
+    "load_field",
+    "panels",
+    "render_panel",
+]
 
 
 def gallery_dir() -> Path:
@@ -59,7 +67,7 @@ def load_field(path: str | os.PathLike[str]) -> tuple[Field | Material, str]:
     return field_of(namespace, path), doc
 
 
-def _kernel_field(subject: Field | Material) -> Field | None:
+def kernel_of(subject: Field | Material) -> Field | None:
     """The field whose kernel renders the panel (for precompiling)."""
     return subject.render_field() if isinstance(subject, Material) else subject
 
@@ -168,7 +176,7 @@ def build_gallery(
     out.mkdir(parents=True, exist_ok=True)
     scripts = panels()
     loaded = [load_field(script) for script in scripts]
-    kernels = [f for f in (_kernel_field(subject) for subject, _ in loaded) if f is not None]
+    kernels = [f for f in (kernel_of(subject) for subject, _ in loaded) if f is not None]
     precompile(kernels, jobs=jobs, progress=build_progress(progress))
     done = []
     for i, (script, (subject, doc)) in enumerate(zip(scripts, loaded, strict=True), 1):

@@ -11,27 +11,28 @@ SIZE = 192
 
 def _write_page(app) -> None:
     import texlib as tl
-    from texlib.gallery import load_field, panels
+    from texlib.gallery import kernel_of, load_field, panels, render_panel
     from texlib.io import write_image
 
     out = Path(app.srcdir) / "_generated" / "gallery"
     out.mkdir(parents=True, exist_ok=True)
     scripts = panels()
     loaded = [load_field(script) for script in scripts]
-    tl.precompile([field for field, _ in loaded])
+    tl.precompile([f for f in (kernel_of(subject) for subject, _ in loaded) if f is not None])
     lines = [
         "Gallery",
         "=======",
         "",
-        "The lecture notes' noise and formula panels (:doc:`/lectures`), each the ``field`` of "
-        "one script in ``gallery/``, rendered by one fused OpenCL kernel when this site was "
-        f"built ({SIZE}x{SIZE}; ``texlib gallery`` renders them at any size).",
+        "The lecture notes' noise and formula panels (:doc:`/lectures`), then the materials of "
+        ":doc:`/texturing` (base colour beside the normal map), each the ``field`` or "
+        "``material`` of one script in ``gallery/``, rendered by one fused OpenCL kernel when "
+        f"this site was built ({SIZE}x{SIZE}; ``texlib gallery`` renders them at any size).",
         "",
     ]
-    for script, (field, doc) in zip(scripts, loaded, strict=True):
+    for script, (subject, doc) in zip(scripts, loaded, strict=True):
         title, _, definition = doc.partition("\n")
         image = out / f"{script.stem}.png"
-        write_image(image, field.render((SIZE, SIZE)))
+        write_image(image, render_panel(subject, (SIZE, SIZE)))
         title = title.strip()
         text = " ".join(definition.split()).replace("|", "\\|")  # |x| is not a substitution
         lines += [title, "-" * len(title), "", text, ""]

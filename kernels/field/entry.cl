@@ -3,9 +3,12 @@
 // builds the points kernel.
 //
 // texlib/graph/codegen.py writes, before including this file, the function
-//   void tl_field(const coordv *xs, const coordv *ys, realv *out, TL_GRAPH_PARAMS)
+//   void tl_field(const coordv *xs, const coordv *ys, const coord_t pixel, realv *out,
+//                 TL_GRAPH_PARAMS)
 // that evaluates the fused graph at TL_FIELD_ROWS vectors of TL_W sample points (xs[i],
-// ys[i]) into out[i * TL_CHANNELS + k], and defines TL_CHANNELS, TL_FIELD_ROWS,
+// ys[i]) into out[i * TL_CHANNELS + k] (pixel: the side of a pixel's footprint in texture
+// units, max(|dx|, |dy|) for renders and 0 for samples at points, which band-limited
+// fractals read), and defines TL_CHANNELS, TL_FIELD_ROWS,
 // TL_FOR_FIELD_ROWS(F) (F(0) ... F(TL_FIELD_ROWS - 1)), TL_UNROLL_GRID_ROWS and tl_out_t
 // (float or double, also named by the macro TL_OUT_T). TL_GRAPH_PARAMS declares the graph's
 // arguments (TL_GRAPH_ARGS names them): P holds its numbers (scales, gains, constants), U its
@@ -85,7 +88,7 @@ TL_INLINE void _tl_grid_cell(__global tl_out_t *out, const int rows, const int c
     for (int g = 0; g < TL_GRID_ROWS; g += TL_FIELD_ROWS) {
         const coordv xs[TL_FIELD_ROWS] = {TL_FOR_FIELD_ROWS(_TL_X)};
         const coordv ys[TL_FIELD_ROWS] = {TL_FOR_FIELD_ROWS(_TL_Y)};
-        tl_field(xs, ys, v + g * TL_CHANNELS, TL_GRAPH_ARGS);
+        tl_field(xs, ys, fmax(fabs(dx), fabs(dy)), v + g * TL_CHANNELS, TL_GRAPH_ARGS);
     }
 #undef _TL_X
 #undef _TL_Y
@@ -130,7 +133,7 @@ TL_INLINE void _tl_points_cell(__global tl_out_t *out, __global const coord_t *x
         py[i] = TL_VLOAD(ys + i0 + i * TL_W);
     }
     realv v[TL_FIELD_ROWS * TL_CHANNELS];
-    tl_field(px, py, v, TL_GRAPH_ARGS);
+    tl_field(px, py, (coord_t)0, v, TL_GRAPH_ARGS);
     for (int i = 0; i < TL_FIELD_ROWS; ++i)
         _tl_store(out, i0 + i * TL_W, TL_W, v + i * TL_CHANNELS);
 }

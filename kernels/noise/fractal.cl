@@ -110,34 +110,119 @@ TL_INLINE void tl_ridged_step(realv *acc, realv *prev, realv n, real_t amp, int 
 // For gradients (texlib/graph/derivatives.py): dn[a] is the octave's partial derivative with
 // respect to axis a of octave 0's lattice position (the base's partial times freq_k), dacc
 // the sum's; d|n| = sign(n) dn (0 at n = 0), and clamp(2r, 0, 1)' = 2 r' strictly inside.
+// w is the octave's band-limiting weight (1 without antialias; taken as locally constant)
+// and a the octave's |n| term (|n| itself, or its mean over the pixel: tl_aa_abs below).
 
-TL_INLINE void tl_fbm_step_d(realv *dacc, const realv *dn, int dims, real_t amp)
+TL_INLINE void tl_fbm_step_d(realv *dacc, const realv *dn, int dims, real_t amp, realv w)
 {
     for (int a = 0; a < dims; ++a)
-        dacc[a] += amp * dn[a];
+        dacc[a] += amp * (w * dn[a]);
 }
 
-TL_INLINE void tl_turbulence_step_d(realv *dacc, realv n, const realv *dn, int dims, real_t amp)
+TL_INLINE void tl_turbulence_step_d(realv *dacc, realv n, const realv *dn, int dims, real_t amp,
+                                    realv w)
 {
-    const realv s = sign(n);
+    const realv s = w * sign(n);
     for (int a = 0; a < dims; ++a)
         dacc[a] += amp * s * dn[a];
 }
 
 // prev and dprev: the previous octave's r and dr (r's derivative along each axis).
 TL_INLINE void tl_ridged_step_d(realv *prev, realv *dprev, realv *dacc, realv n, const realv *dn,
-                                int dims, real_t amp, int k)
+                                int dims, real_t amp, int k, realv w, realv a)
 {
-    const realv s = (real_t)1 - TL_FABS(n), ds = -sign(n);
+    const realv s = (real_t)1 - a, ds = -w * sign(n);
     const realv two_prev = (real_t)2 * *prev;
-    const realv w = k > 0 ? TL_FMIN(TL_FMAX(two_prev, (realv)0), (realv)((real_t)1))
-                          : (realv)((real_t)1);
+    // the ridged weighting clamp(2 r_{k-1}, 0, 1) and its derivative
+    const realv weight = k > 0 ? TL_FMIN(TL_FMAX(two_prev, (realv)0), (realv)((real_t)1))
+                               : (realv)((real_t)1);
     const realv inside = TL_SELECT((realv)((real_t)0), (realv)((real_t)2),
                                    TL_RMASK((two_prev > (real_t)0) & (two_prev < (real_t)1)));
     for (int a = 0; a < dims; ++a) {
-        const realv dw = k > 0 ? inside * dprev[a] : (realv)((real_t)0);
-        dprev[a] = ds * dn[a] * w + s * dw;
+        const realv dweight = k > 0 ? inside * dprev[a] : (realv)((real_t)0);
+        dprev[a] = ds * dn[a] * weight + s * dweight;
         dacc[a] += amp * dprev[a];
     }
-    *prev = s * w;
+    *prev = s * weight;
+}
+
+// ---- band-limited sums ---------------------------------------------------------------------
+// With antialias (texlib/generators/fractal.py), octave k is weighted by how much of it a
+// pixel's footprint keeps: w_k = exp(-c f_k^2), f_k the footprint in octave k's cells (the
+// pixel's side times the lattice's stretch times freq_k), a Gaussian filter's response to
+// noise of unit cell size (c and the measurements: docs/texturing.md, "Band-limited
+// fractals"). An fBm octave is w_k n_k. Turbulence and ridged octaves take the mean of |n|
+// over the pixel instead of |n| at its centre, in a Gaussian model: over the footprint the
+// octave is X ~ N(m, s^2) with m = w n (the part the pixel keeps) and
+//   s^2 = w^2 |grad n|^2 f^2 / 12 + (1 - w)^2 var,
+// the first term a linear ramp across a square pixel (what dominates while the pixel is
+// small against a cell), the second the variance of the detail the filter removed, which
+// takes over as the footprint grows; the (1 - w)^2 blend was chosen by the measurements
+// (a (1 - w^2) share counts the ramp twice and doubles the error at a pixel per cell), and
+//   E|X| = s sqrt(2/pi) exp(-u^2) + m erf(u),  u = m / (s sqrt 2),
+// erf by Abramowitz and Stegun 7.1.26 (|error| < 1.5e-7), sharing the exponential. As the
+// footprint grows E|X| tends to s sqrt(2/pi) = E|n| (var is chosen so: pi/2 E|n|^2), so the
+// octaves fade to their mean, not to 0. Octaves whose weight is below TL_AA_CUTOFF in every
+// lane are not evaluated: their term is m = 0, E|X| = E|n|.
+
+#define TL_AA_CUTOFF ((real_t)1e-3)
+
+// Weights and the Gaussian model need a few digits, not every bit: the native exponential.
+#define _TL_AA_EXP native_exp
+
+TL_INLINE realv tl_aa_weight(realv footprint, real_t c)
+{
+    return _TL_AA_EXP(-c * footprint * footprint);
+}
+
+// 1 when some lane's weight is worth evaluating the octave for (a reduction of the lanes'
+// mask where the compiler has one: any() is an out-of-line call in PoCL).
+TL_INLINE int tl_aa_needed(realv w)
+{
+#if TL_W == 1
+    return w >= TL_AA_CUTOFF;
+#elif defined(__has_builtin) && __has_builtin(__builtin_reduce_or)
+    return __builtin_reduce_or(w >= TL_AA_CUTOFF) != 0;
+#else
+    return any(w >= TL_AA_CUTOFF);
+#endif
+}
+
+// The mean of |n| over a pixel (the Gaussian model above); grad2 = |grad n|^2 in the
+// octave's cells, footprint in its cells, var the base's.
+TL_INLINE realv tl_aa_abs(realv n, realv grad2, realv footprint, realv w, real_t var)
+{
+    const realv m = w * n, w2 = w * w;
+    const realv lost = (real_t)1 - w;
+    const realv s2 = w2 * grad2 * footprint * footprint * (real_t)(1.0 / 12.0) + lost * lost * var;
+    const realv s = TL_SQRT(TL_FMAX(s2, (realv)((real_t)1e-30)));
+    const realv u = TL_FABS(m) / (s * (real_t)1.41421356237309505);
+    const realv e = _TL_AA_EXP(-u * u);
+    const realv t = (real_t)1 / ((real_t)1 + (real_t)0.3275911 * u);
+    const realv poly =
+        t * ((real_t)0.254829592 +
+             t * ((real_t)-0.284496736 +
+                  t * ((real_t)1.421413741 + t * ((real_t)-1.453152027 + t * (real_t)1.061405429))));
+    const realv erf_u = (real_t)1 - poly * e;  // erf(|u|)
+    return s * ((real_t)0.797884560802865356 * e) + TL_FABS(m) * erf_u;
+}
+
+TL_INLINE void tl_fbm_step_aa(realv *acc, realv n, real_t amp, realv w)
+{
+    *acc += amp * (w * n);
+}
+
+// a: the octave's filtered |n| (tl_aa_abs)
+TL_INLINE void tl_turbulence_step_aa(realv *acc, realv a, real_t amp)
+{
+    *acc += amp * a;
+}
+
+TL_INLINE void tl_ridged_step_aa(realv *acc, realv *prev, realv a, real_t amp, int k)
+{
+    realv s = (real_t)1 - a;
+    if (k > 0)
+        s *= TL_FMIN(TL_FMAX((real_t)2 * *prev, (realv)0), (realv)((real_t)1));
+    *prev = s;
+    *acc += amp * s;
 }

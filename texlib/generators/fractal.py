@@ -13,30 +13,57 @@ from collections.abc import Sequence
 from .._runtime.validate import check_int, check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.codegen import Emitter, Val
-from ..graph.derivatives import Jet, chain
+from ..graph.derivatives import Footprinted, Jet, chain
 from ..graph.field import Arity, Field, Interval, Packed, Refs, RowFusion
-from ..graph.ops import clamp, coords
+from ..graph.ops import Const, clamp, coords
 from .lattice import Generator, jet_of
 
 __all__ = ["fbm", "ridged", "turbulence"]
 
+#: value steps (kernels/noise/fractal.cl): plain, and band-limited (weight w, mean of |n|)
 _STEPS = {
     "fbm": "tl_fbm_step(&{acc}, {n}, o.amp);",
     "turbulence": "tl_turbulence_step(&{acc}, {n}, o.amp);",
     "ridged": "tl_ridged_step(&{acc}, &{prev}, {n}, o.amp, o.k);",
 }
+_STEPS_AA = {
+    "fbm": "tl_fbm_step_aa(&{acc}, {n}, o.amp, {w});",
+    "turbulence": "tl_turbulence_step_aa(&{acc}, {a}, o.amp);",
+    "ridged": "tl_ridged_step_aa(&{acc}, &{prev}, {a}, o.amp, o.k);",
+}
+
+#: E|n| of each base a band-limited sum fades its nonlinear octaves to (measured over
+#: 4096^2 samples at incommensurate scales: tests/test_antialias.py checks them)
+MEAN_ABS = {
+    "tl_perlin2": 0.2489,
+    "tl_perlin3": 0.2119,  # over slices at every z: a slice's own mean is 0.199 to 0.222
+    "tl_value2_linear": 0.3184,
+    "tl_value2_cubic": 0.2510,
+}
+#: c of the octave weight exp(-c f^2) (f: the pixel's footprint in cells), chosen by the
+#: supersampling measurements of docs/texturing.md
+AA_SHARPNESS = 0.73
 
 
-class Fractal(Field):
-    """A sum of octaves of a base generator, looped inside the kernel."""
+class Fractal(Footprinted):
+    """A sum of octaves of a base generator, looped inside the kernel; band-limited with
+    ``antialias`` (its last input is then the lattice's stretch, :class:`Footprinted`)."""
 
     has_loop = True  # the octaves
 
     def __init__(
-        self, kind: str, base: Generator, octaves: int, lacunarity: float, gain: float
+        self,
+        kind: str,
+        base: Generator,
+        octaves: int,
+        lacunarity: float,
+        gain: float,
+        antialias: bool = False,
     ) -> None:
         self.kind, self.base = kind, base
-        self.inputs = base.inputs
+        self.antialias = antialias
+        self.inputs = (*base.inputs, Const(1.0)) if antialias else base.inputs
+        self.dims = base.dims
         self.includes = (*base.includes, "noise/fractal.cl")
         self.octaves, self.lacunarity, self.gain = octaves, lacunarity, gain
         # every lattice base gains from fused rows (the rows share the x axis's cells and
@@ -46,7 +73,7 @@ class Fractal(Field):
         self.row_fusion = RowFusion.AVOID if avoid else RowFusion.PREFER
 
     def key(self) -> tuple[object, ...]:
-        return ("fractal", self.kind, self.base.key())
+        return ("fractal", self.kind, self.base.key(), self.antialias)
 
     def arity(self) -> Arity:
         # scale, lacunarity, gain, the first octave's amplitude, the base's own
@@ -65,35 +92,7 @@ class Fractal(Field):
         inputs); each octave's seed and offset are shared, and each row's noise is added to
         its own sum in the same order as alone, so a row's value is the same bits either way.
         """
-        scale, lacunarity, gain, amp0 = refs.reals[:4]
-        seed, octaves = refs.uints
-        positions = []
-        for r, inputs in enumerate(rows):
-            em.row = r
-            positions.append(self.base.lattice_positions(em, inputs, scale))
-        tiled = int(self.base.tileable)
-        outs = [em.fresh() for _ in rows]
-        em.line(f"realv {', '.join(outs)};")
-        em.line("{")
-        period = scale if self.base.tileable else "(coord_t)0"
-        em.line(f"    tl_octave_t o = tl_octave_first({seed}, {period}, (real_t){amp0});")
-        for r in range(len(rows)):
-            em.line(f"    realv acc{r} = (realv)((real_t)0), prev{r} = (realv)((real_t)1);")
-        em.line(
-            f"    for (; o.k < (int){octaves}; "
-            f"tl_octave_next(&o, {seed}, (real_t){gain}, {lacunarity}, {tiled})) {{"
-        )
-        for r, pos in enumerate(positions):
-            moved = [f"{p} * o.freq + o.{o}" for p, o in zip(pos, ("ox", "oy", "oz"), strict=False)]
-            call = self.base.call(moved, "o.seed", "o.period", refs.reals[4:])
-            em.line(f"        const realv n{r} = {call};")
-            step = _STEPS[self.kind].format(acc=f"acc{r}", prev=f"prev{r}", n=f"n{r}")
-            em.line(f"        {step}")
-        em.line("    }")
-        for r, out in enumerate(outs):
-            em.line(f"    {out} = acc{r} / o.norm;")
-        em.line("}")
-        return [Val("real", (out,)) for out in outs]
+        return emit_octave_loop(self, em, rows, refs, derivatives=False)
 
     def interval(
         self, inputs: Sequence[Sequence[tuple[float, float]]]
@@ -101,15 +100,17 @@ class Fractal(Field):
         return [fractal_range(self.kind, self.base.value_range())]
 
     def derivative(self, d: Sequence[Field | None], axis: int) -> Field | None:
+        d = d[: self.dims]  # not the stretch: its weights are taken as locally constant
         if self.base.derivative_rule() == "zero" or all(di is None for di in d):
             return None
         jet = jet_of(self, FractalJet)
-        return chain([jet[1 + a] for a in range(self.base.dims)], d)
+        return chain([jet[1 + a] for a in range(self.dims)], d)
 
     def describe(self) -> str:
+        aa = ", antialias=True" if self.antialias else ""
         return (
             f"{self.kind}({self.base.describe()}, octaves={self.octaves}, "
-            f"lacunarity={self.lacunarity:g}, gain={self.gain:g})"
+            f"lacunarity={self.lacunarity:g}, gain={self.gain:g}{aa})"
         )
 
 
@@ -124,7 +125,7 @@ class FractalJet(Jet):
         self.source = self.fractal = fractal
         self.inputs = fractal.inputs
         self.includes = fractal.includes
-        self.channels = 1 + fractal.base.dims
+        self.channels = 1 + fractal.dims
         self.row_fusion = fractal.row_fusion
 
     def key(self) -> tuple[object, ...]:
@@ -141,59 +142,9 @@ class FractalJet(Jet):
 
     def emit_rows(self, em: Emitter, rows: Sequence[Sequence[Val]], refs: Refs) -> list[Val]:
         """The octave loop of :meth:`Fractal.emit_rows`, accumulating each octave's value by
-        the sum's step and its partials (times its frequency) by the sum's derivative step
-        (``kernels/noise/fractal.cl``)."""
-        fractal, base = self.fractal, self.fractal.base
-        scale, lacunarity, gain, amp0 = refs.reals[:4]
-        seed, octaves = refs.uints
-        dims = base.dims
-        positions = []
-        for r, inputs in enumerate(rows):
-            em.row = r
-            positions.append(base.lattice_positions(em, inputs, scale))
-        outs = [[em.fresh() for _ in range(1 + dims)] for _ in rows]
-        em.line(f"realv {', '.join(n for row in outs for n in row)};")
-        em.line("{")
-        period = scale if base.tileable else "(coord_t)0"
-        em.line(f"    tl_octave_t o = tl_octave_first({seed}, {period}, (real_t){amp0});")
-        for r in range(len(rows)):
-            zeros = ", ".join("(realv)((real_t)0)" for _ in range(dims))
-            em.line(f"    realv dacc{r}[{dims}] = {{{zeros}}}, dprev{r}[{dims}] = {{{zeros}}};")
-            em.line(f"    realv acc{r} = (realv)((real_t)0), prev{r} = (realv)((real_t)1);")
-            em.line(f"    realv rprev{r} = (realv)((real_t)1);")
-        tiled = int(base.tileable)
-        em.line(
-            f"    for (; o.k < (int){octaves}; "
-            f"tl_octave_next(&o, {seed}, (real_t){gain}, {lacunarity}, {tiled})) {{"
-        )
-        for r, pos in enumerate(positions):
-            moved = [
-                em.declare("coord", f"{p} * o.freq + o.{o}")
-                for p, o in zip(pos, ("ox", "oy", "oz"), strict=False)
-            ]
-            n, partials = base.jet_exprs(em, moved, "o.seed", "o.period", refs.reals[4:])
-            em.line(
-                f"        const realv dn{r}[{dims}] = "
-                f"{{{', '.join(f'{p} * (real_t)o.freq' for p in partials)}}};"
-            )
-            step = _STEPS[fractal.kind].format(acc=f"acc{r}", prev=f"prev{r}", n=n)
-            em.line(f"        {step}")
-            if fractal.kind == "fbm":
-                em.line(f"        tl_fbm_step_d(dacc{r}, dn{r}, {dims}, o.amp);")
-            elif fractal.kind == "turbulence":
-                em.line(f"        tl_turbulence_step_d(dacc{r}, {n}, dn{r}, {dims}, o.amp);")
-            else:
-                em.line(
-                    f"        tl_ridged_step_d(&rprev{r}, dprev{r}, dacc{r}, {n}, dn{r}, "
-                    f"{dims}, o.amp, o.k);"
-                )
-        em.line("    }")
-        for r, (value, *partials) in enumerate(outs):
-            em.line(f"    {value} = acc{r} / o.norm;")
-            for a, out in enumerate(partials):
-                em.line(f"    {out} = dacc{r}[{a}] / o.norm * (real_t){scale};")
-        em.line("}")
-        return [Val("real", tuple(row)) for row in outs]
+        the sum's step and its partials (times its frequency, and its band-limiting weight)
+        by the sum's derivative step (``kernels/noise/fractal.cl``)."""
+        return emit_octave_loop(self.fractal, em, rows, refs, derivatives=True)
 
     def describe(self) -> str:
         return f"jet({self.fractal.describe()})"
@@ -202,7 +153,108 @@ class FractalJet(Jet):
         self, inputs: Sequence[Sequence[tuple[float, float]]]
     ) -> list[tuple[float, float]]:
         value = fractal_range(self.fractal.kind, self.fractal.base.value_range())
-        return [value] + [(-math.inf, math.inf)] * self.fractal.base.dims
+        return [value] + [(-math.inf, math.inf)] * self.fractal.dims
+
+
+def emit_octave_loop(
+    fractal: Fractal,
+    em: Emitter,
+    rows: Sequence[Sequence[Val]],
+    refs: Refs,
+    *,
+    derivatives: bool,
+) -> list[Val]:
+    """The octave loop of ``fractal`` for every row: its value, and with ``derivatives``
+    its partials after it (a jet's channels)."""
+    base, kind, dims = fractal.base, fractal.kind, fractal.dims
+    scale, lacunarity, gain, amp0 = refs.reals[:4]
+    seed, octaves = refs.uints
+    extra = refs.reals[4:]
+    positions, stretches = [], []
+    for r, inputs in enumerate(rows):
+        em.row = r
+        positions.append(base.lattice_positions(em, inputs[:dims], scale))
+        if fractal.antialias:  # cells per pixel of octave 0
+            stretch = em.as_real(inputs[dims].kind, inputs[dims].exprs[0])
+            stretches.append(em.declare("real", f"(real_t)(pixel * {scale}) * {stretch}"))
+    width = 1 + dims if derivatives else 1
+    outs = [[em.fresh() for _ in range(width)] for _ in rows]
+    em.line(f"realv {', '.join(n for row in outs for n in row)};")
+    em.line("{")
+    period = scale if base.tileable else "(coord_t)0"
+    em.line(f"    tl_octave_t o = tl_octave_first({seed}, {period}, (real_t){amp0});")
+    zeros = ", ".join("(realv)((real_t)0)" for _ in range(dims))
+    for r in range(len(rows)):
+        em.line(f"    realv acc{r} = (realv)((real_t)0), prev{r} = (realv)((real_t)1);")
+        if derivatives:
+            em.line(f"    realv dacc{r}[{dims}] = {{{zeros}}}, dprev{r}[{dims}] = {{{zeros}}};")
+            em.line(f"    realv rprev{r} = (realv)((real_t)1);")
+    tiled = int(base.tileable)
+    em.line(
+        f"    for (; o.k < (int){octaves}; "
+        f"tl_octave_next(&o, {seed}, (real_t){gain}, {lacunarity}, {tiled})) {{"
+    )
+    mean = MEAN_ABS.get(base.function, 0.0)
+    for r, pos in enumerate(positions):
+        moved = [
+            em.declare("coord", f"{p} * o.freq + o.{o}")
+            for p, o in zip(pos, ("ox", "oy", "oz"), strict=False)
+        ]
+        n, w, a = f"n{r}", "(realv)((real_t)1)", f"a{r}"
+        # nonlinear band-limited sums filter |n| by the octave's gradient (tl_aa_abs)
+        filtered = fractal.antialias and kind != "fbm"
+        if derivatives:
+            em.line(f"        realv dn{r}[{dims}] = {{{zeros}}};")
+        if fractal.antialias:
+            w = f"w{r}"
+            em.line(f"        const realv fp{r} = {stretches[r]} * (real_t)o.freq;")
+            em.line(f"        realv {w} = tl_aa_weight(fp{r}, (real_t){AA_SHARPNESS!r});")
+            em.line(f"        realv {n} = (realv)((real_t)0);")
+            if filtered:
+                em.line(f"        realv {a} = (realv)((real_t){mean!r});")
+            em.line(f"        if (tl_aa_needed({w})) {{")
+        else:
+            em.line(f"        realv {n};")
+            em.line("        {")
+        if filtered or derivatives:
+            value, partials = base.jet_exprs(em, moved, "o.seed", "o.period", extra)
+            em.line(f"            {n} = {value};")
+            if filtered:
+                var = math.pi / 2 * mean**2  # the Gaussian whose mean |X| is the base's
+                grad2 = " + ".join(f"{p} * {p}" for p in partials)
+                em.line(f"            {a} = tl_aa_abs({n}, {grad2}, fp{r}, {w}, (real_t){var!r});")
+            if derivatives:
+                for k, p in enumerate(partials):
+                    em.line(f"            dn{r}[{k}] = {p} * (real_t)o.freq;")
+        else:
+            em.line(f"            {n} = {base.call(moved, 'o.seed', 'o.period', extra)};")
+        if fractal.antialias:
+            em.line("        } else {")
+            em.line(f"            {w} = (realv)((real_t)0);")
+        em.line("        }")
+        if derivatives:
+            term = a if filtered else f"TL_FABS({n})"
+            em.line("        " + _DERIVATIVE_STEPS[kind].format(r=r, n=n, dims=dims, w=w, a=term))
+        steps = _STEPS_AA if fractal.antialias else _STEPS
+        step = steps[kind].format(acc=f"acc{r}", prev=f"prev{r}", n=n, w=w, a=a)
+        em.line(f"        {step}")
+    em.line("    }")
+    for r, (value, *partials) in enumerate(outs):
+        em.line(f"    {value} = acc{r} / o.norm;")
+        for a, out in enumerate(partials):
+            em.line(f"    {out} = dacc{r}[{a}] / o.norm * (real_t){scale};")
+    em.line("}")
+    return [Val("real", tuple(row)) for row in outs]
+
+
+#: derivative steps, after the octave's value n and partials dn (kernels/noise/fractal.cl)
+_DERIVATIVE_STEPS = {
+    "fbm": "tl_fbm_step_d(dacc{r}, dn{r}, {dims}, o.amp, {w});",
+    "turbulence": "tl_turbulence_step_d(dacc{r}, {n}, dn{r}, {dims}, o.amp, {w});",
+    "ridged": (
+        "tl_ridged_step_d(&rprev{r}, dprev{r}, dacc{r}, {n}, dn{r}, {dims}, o.amp, o.k, {w}, {a});"
+    ),
+}
 
 
 def fractal_range(kind: str, base: Interval) -> Interval:
@@ -270,7 +322,14 @@ def _unrolled(kind: str, base: Field, octaves: int, lacunarity: float, gain: flo
     return total * (1.0 / sum(amplitudes))
 
 
-def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain: object) -> Field:
+def _fractal(
+    kind: str,
+    noise: object,
+    octaves: object,
+    lacunarity: object,
+    gain: object,
+    antialias: object = False,
+) -> Field:
     if not isinstance(noise, Field):
         raise ArgumentTypeError(f"noise must be a texlib Field, got {type(noise).__name__}")
     if kind == "ridged" and noise.channels != 1:
@@ -284,6 +343,14 @@ def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain
             f"gain**(octaves - 1) must be at most 2**{_LARGEST_SPAN_LOG2} (about 1e75): the "
             f"octave weights would overflow float32; got gain={gain!r}, octaves={octaves}"
         )
+    if not isinstance(antialias, bool):
+        raise ArgumentTypeError(f"antialias must be True or False, got {antialias!r}")
+    if antialias and not (isinstance(noise, Generator) and noise.function in MEAN_ABS):
+        raise InvalidArgumentError(
+            "antialias=True needs a Perlin or 2D value noise base (its cell size sets each "
+            f"octave's footprint, its mean |n| what nonlinear octaves fade to); got "
+            f"{noise.describe()}"
+        )
     if not generator or not isinstance(noise, Generator):
         return _unrolled(kind, noise, octaves, lacunarity, gain)
     if noise.tileable and not lacunarity.is_integer():
@@ -291,10 +358,17 @@ def _fractal(kind: str, noise: object, octaves: object, lacunarity: object, gain
             f"lacunarity must be an integer when the noise is tileable (each octave's period "
             f"is scale * lacunarity**k), got {lacunarity!r}"
         )
-    return Fractal(kind, noise, octaves, lacunarity, gain)
+    return Fractal(kind, noise, octaves, lacunarity, gain, antialias)
 
 
-def fbm(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float = 0.5) -> Field:
+def fbm(
+    noise: Field,
+    *,
+    octaves: int = 8,
+    lacunarity: float = 2.0,
+    gain: float = 0.5,
+    antialias: bool = False,
+) -> Field:
     """Fractional Brownian motion: a normalised sum of octaves of ``noise``.
 
     ``fbm = sum_k gain**k n_k / sum_k gain**k`` where octave ``k`` evaluates the base at
@@ -318,6 +392,13 @@ def fbm(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float 
     gain : float
         Amplitude ratio between octaves (> 0, with ``gain**(octaves - 1)`` at most about
         1e75 so the weights fit float32; gains above 1 weigh the fine octaves most).
+    antialias : bool
+        Band-limit the sum (Perlin or 2D value noise bases): octave ``k`` is weighted by
+        ``exp(-0.73 f_k^2)``, ``f_k`` a pixel's footprint in its cells (the render's pixel
+        size through the coordinates' derivatives, so warps and scales count), and
+        octaves below 1e-3 in every pixel are not evaluated. Samples at points
+        (:meth:`~texlib.Field.sample`) have no footprint and stay point-sampled.
+        ``docs/texturing.md`` ("Band-limited fractals") has the error measurements.
 
     Returns
     -------
@@ -343,15 +424,21 @@ def fbm(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float 
     >>> tl.fbm(tl.perlin(scale=4), octaves=6).render((32, 32)).shape
     (32, 32)
     """
-    return _fractal("fbm", noise, octaves, lacunarity, gain)
+    return _fractal("fbm", noise, octaves, lacunarity, gain, antialias)
 
 
 def turbulence(
-    noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float = 0.5
+    noise: Field,
+    *,
+    octaves: int = 8,
+    lacunarity: float = 2.0,
+    gain: float = 0.5,
+    antialias: bool = False,
 ) -> Field:
     """Turbulence, the lecture notes' "inflected" noise: ``sum_k gain**k |n_k| / sum_k gain**k``.
 
-    Same octaves as :func:`fbm`; ``octaves=1`` is ``|noise|``. Returns a 1-channel field
+    Same octaves (and ``antialias``, whose faded octaves tend to the mean of ``|n|``) as
+    :func:`fbm`; ``octaves=1`` is ``|noise|``. Returns a 1-channel field
     bounded by [0, 1] for signed bases in [-1, 1] (a weighted mean of ``|n_k|``; its values
     stay well below 1). The lecture notes' "Inflected Perlin" panels
     (docs/lectures.md, Noise).
@@ -362,16 +449,24 @@ def turbulence(
     >>> float(tl.turbulence(tl.perlin(scale=4)).render((16, 16)).min()) >= 0
     True
     """
-    return _fractal("turbulence", noise, octaves, lacunarity, gain)
+    return _fractal("turbulence", noise, octaves, lacunarity, gain, antialias)
 
 
-def ridged(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: float = 0.5) -> Field:
+def ridged(
+    noise: Field,
+    *,
+    octaves: int = 8,
+    lacunarity: float = 2.0,
+    gain: float = 0.5,
+    antialias: bool = False,
+) -> Field:
     """Ridged noise: ``1 - |n|`` for one octave, a ridged multifractal for several.
 
     ``s_k = 1 - |n_k|``; ``r_0 = s_0``; ``r_k = s_k * clamp(2 r_{k-1}, 0, 1)`` (Musgrave's
     weighting: fine ridges only where coarser ones are high); the result is
     ``sum_k gain**k r_k / sum_k gain**k``, a 1-channel field bounded by [0, 1] for signed
-    bases in [-1, 1] (``f.bounds()``). Same octaves as :func:`fbm`. The lecture notes' "Ridged Perlin" panels
+    bases in [-1, 1] (``f.bounds()``). Same octaves and ``antialias`` as :func:`fbm`
+    (faded octaves tend to the mean of ``1 - |n|``). The lecture notes' "Ridged Perlin" panels
     (docs/lectures.md, Noise); Musgrave's ridged multifractal ("Texturing and Modeling: A
     Procedural Approach").
 
@@ -381,4 +476,4 @@ def ridged(noise: Field, *, octaves: int = 8, lacunarity: float = 2.0, gain: flo
     >>> float(tl.ridged(tl.perlin(scale=4), octaves=1).render((16, 16)).max()) <= 1
     True
     """
-    return _fractal("ridged", noise, octaves, lacunarity, gain)
+    return _fractal("ridged", noise, octaves, lacunarity, gain, antialias)

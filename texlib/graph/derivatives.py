@@ -27,12 +27,14 @@ from ..errors import ArgumentTypeError, InvalidArgumentError
 from .field import Field
 
 __all__ = [
+    "Footprinted",
     "Jet",
     "add",
     "chain",
     "gradient",
     "mul",
     "neg",
+    "resolve_footprints",
     "scale",
     "share_jets",
     "sub",
@@ -188,6 +190,54 @@ class Jet(Field):
     the jet wherever both are in one graph, so the work is done once."""
 
     source: Field
+
+
+class Footprinted(Field):
+    """A node that reads how far a pixel's footprint stretches in its lattice: its inputs
+    are its ``dims`` coordinates ``at`` and, last, the stretch ``max_i |grad at_i|`` (texture
+    units of ``at_i`` per texture unit of the render), which :func:`resolve_footprints`
+    derives from the graph as rendered, so warps and scales applied around the node
+    count. With ``antialias`` off a node takes no stretch input."""
+
+    dims: int = 2
+    antialias: bool = False
+
+
+def _stretch(at: Sequence[Field]) -> Field:
+    from .ops import Const, maximum, sqrt
+
+    stretch: Field | None = None
+    for component in at:
+        gx, gy = _along(component, 0), _along(component, 1)
+        if gx is None and gy is None:
+            continue
+        squared = add(mul(gx, gx), mul(gy, gy))
+        assert squared is not None
+        length = sqrt(squared)
+        stretch = length if stretch is None else maximum(stretch, length)
+    return Const(0.0) if stretch is None else stretch
+
+
+def resolve_footprints(root: Field) -> Field:
+    """``root`` with the stretch input of every band-limited :class:`Footprinted` node
+    derived from its coordinates' derivatives in this graph."""
+    from .codegen import topo_order
+
+    order = topo_order(root)
+    if not any(isinstance(n, Footprinted) and n.antialias for n in order):
+        return root
+    new: dict[int, Field] = {}
+    for node in order:
+        inputs = tuple(new[id(child)] for child in node.inputs)
+        if isinstance(node, Footprinted) and node.antialias:
+            inputs = (*inputs[: node.dims], _stretch(inputs[: node.dims]))
+        if all(a is b for a, b in zip(inputs, node.inputs, strict=True)):
+            new[id(node)] = node
+            continue
+        twin = copy.copy(node)
+        twin.inputs = inputs
+        new[id(node)] = twin
+    return new[id(root)]
 
 
 def share_jets(root: Field) -> Field:

@@ -20,7 +20,7 @@ from .._runtime.memory import check_memory, opencl_operation
 from .._runtime.validate import check_choice, check_coordinates, check_int, check_shape
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from . import codegen
-from .derivatives import share_jets
+from .derivatives import resolve_footprints, share_jets
 from .field import Field
 from .grid import AxisGrid, axis_grid, check_region
 
@@ -57,6 +57,7 @@ def compile_field(
             f"precision='float64' and dtype=float64 need a device with fp64; "
             f"{facts.name!r} has none (use precision='float32', dtype=float32)"
         )
+    field = resolve_footprints(field)  # band-limited fractals: their lattice's stretch
     field = share_jets(field)  # a node and its derivatives' jet: evaluated once
     order = codegen.topo_order(field)
     generated = codegen.generate(field, facts, precision, dtype, entry=entry, order=order)
