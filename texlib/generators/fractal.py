@@ -241,8 +241,8 @@ def emit_octave_loop(
     em.line("    }")
     for r, (value, *partials) in enumerate(outs):
         em.line(f"    {value} = acc{r} / o.norm;")
-        for a, out in enumerate(partials):
-            em.line(f"    {out} = dacc{r}[{a}] / o.norm * (real_t){scale};")
+        for axis, out in enumerate(partials):
+            em.line(f"    {out} = dacc{r}[{axis}] / o.norm * (real_t){scale};")
     em.line("}")
     return [Val("real", tuple(row)) for row in outs]
 
