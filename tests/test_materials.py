@@ -97,8 +97,15 @@ def test_save_refuses_bad_arguments(tmp_path):
         mat.save(tmp_path, SHAPE, preset="blender")
     with pytest.raises(ValueError, match="name"):
         mat.save(tmp_path, SHAPE, name="../escape")
-    with pytest.raises(FileNotFoundError, match="not an existing directory"):
-        mat.save(tmp_path / "missing", SHAPE)
+    (tmp_path / "a-file").write_text("")
+    with pytest.raises(OSError, match="not a directory"):
+        mat.save(tmp_path / "a-file", SHAPE)
+    assert sorted(mat.save(tmp_path / "new" / "deeper", SHAPE)) == [
+        "base_color",
+        "height",
+        "normal",
+        "orm",
+    ]
 
 
 def test_material_refuses_maps_of_the_wrong_shape():

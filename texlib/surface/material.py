@@ -12,7 +12,7 @@ import numpy as np
 
 from .._runtime.context import ContextArg
 from .._runtime.validate import check_choice, check_real
-from ..errors import ArgumentTypeError, InvalidArgumentError, MissingFileError
+from ..errors import ArgumentTypeError, FileError, InvalidArgumentError
 from ..graph import ops
 from ..graph.field import Field
 from ..graph.ops import Stack
@@ -126,7 +126,7 @@ class Material:
         Parameters
         ----------
         folder : str or os.PathLike
-            An existing directory.
+            The directory to write into (created, with its parents, if missing).
         shape, region, ctx
             As in :meth:`render`.
         preset : {"gltf", "unreal", "unity", "separate"}
@@ -149,8 +149,8 @@ class Material:
         ------
         texlib.InvalidArgumentError
             For an unknown preset or a name with other characters.
-        texlib.MissingFileError
-            If ``folder`` does not exist.
+        texlib.FileError
+            If ``folder`` exists and is not a directory.
         """
         from .. import io
 
@@ -160,8 +160,9 @@ class Material:
                 f"name must be letters, digits, '-' and '_' (a file stem), got {name!r}"
             )
         target = Path(folder)
-        if not target.is_dir():
-            raise MissingFileError(f"folder {str(target)!r} is not an existing directory")
+        if target.exists() and not target.is_dir():
+            raise FileError(f"folder {str(target)!r} exists and is not a directory")
+        target.mkdir(parents=True, exist_ok=True)
         maps = self.render(shape, region=region, ctx=ctx)
         files = _pack(maps, preset)
         written = {}
