@@ -108,3 +108,13 @@ def test_antialias_needs_a_lattice_noise_base():
         tl.fbm(tl.sin(9 * x), antialias=True)
     with pytest.raises(TypeError, match="antialias must be"):
         tl.fbm(tl.perlin(), antialias="yes")
+
+
+@pytest.mark.parametrize("precision", ["float32", "fast", "float64"])
+def test_band_limited_sums_build_in_every_precision(precision):
+    base = tl.perlin(scale=24, seed=3)
+    for make in (tl.fbm, tl.turbulence, tl.ridged):
+        f = make(base, octaves=6, antialias=True)
+        got = f.render((16, 16), precision=precision)
+        want = f.render((16, 16))
+        assert_allclose(got, want, atol=2e-3)  # native exponentials in the weights

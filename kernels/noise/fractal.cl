@@ -167,8 +167,13 @@ TL_INLINE void tl_ridged_step_d(realv *prev, realv *dprev, realv *dacc, realv n,
 
 #define TL_AA_CUTOFF ((real_t)1e-3)
 
-// Weights and the Gaussian model need a few digits, not every bit: the native exponential.
+// Weights and the Gaussian model need a few digits, not every bit: the native exponential
+// (float only; double keeps exp).
+#if TL_REAL_DOUBLE
+#define _TL_AA_EXP exp
+#else
 #define _TL_AA_EXP native_exp
+#endif
 
 TL_INLINE realv tl_aa_weight(realv footprint, real_t c)
 {
