@@ -6,8 +6,8 @@ For fbm, turbulence and ridged sums of 8 octaves of 2D Perlin noise (lacunarity 
 and without ``antialias=True`` is compared to the box-filtered truth: the point-sampled
 graph rendered at 2048^2 and averaged over 8x8 blocks. The error is the relative RMSE,
 ``rms(render - truth) / std(truth)``. Speed: Msamples/s of a 1024^2 render (median of
-repeated runs). Writes ``benchmarks/results/antialias.md`` and, where matplotlib is
-installed, ``benchmarks/results/antialias_speed_vs_error.png``.
+repeated runs). Writes ``benchmarks/results/antialias.md`` and ``antialias.json`` and, where
+matplotlib is installed (the ``bench`` extra), ``antialias_speed_vs_error.png``.
 
 Run: ``python benchmarks/bench_antialias.py [--repeats 7]``.
 """
@@ -15,6 +15,7 @@ Run: ``python benchmarks/bench_antialias.py [--repeats 7]``.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -122,6 +123,7 @@ def main(argv: list[str] | None = None) -> None:
     out = HERE / "results"
     out.mkdir(exist_ok=True)
     (out / "antialias.md").write_text(markdown(rows))
+    (out / "antialias.json").write_text(json.dumps(rows, indent=1) + "\n")
     plotted = plot(rows, out / "antialias_speed_vs_error.png")
     print("wrote", out / "antialias.md", "and the plot" if plotted else "(no matplotlib: no plot)")
 

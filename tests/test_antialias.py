@@ -17,8 +17,8 @@ def relative_rmse(render, truth):
 
 
 # what antialias must reach against point sampling, as a fraction of its error (measured on
-# the benchmark's cases, 256^2: fbm 0.26-0.38, turbulence 0.26-0.34, ridged 0.38-0.54)
-AT_MOST = {"fbm": 0.42, "turbulence": 0.4, "ridged": 0.62}
+# the benchmark's cases, 256^2: fbm 0.26-0.38, turbulence 0.21-0.29, ridged 0.28-0.39)
+AT_MOST = {"fbm": 0.42, "turbulence": 0.36, "ridged": 0.45}
 
 
 @pytest.mark.parametrize("kind", ["fbm", "turbulence", "ridged"])

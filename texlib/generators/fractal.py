@@ -40,9 +40,10 @@ MEAN_ABS = {
     "tl_value2_linear": 0.3184,
     "tl_value2_cubic": 0.2510,
 }
-#: c of the octave weight exp(-c f^2) (f: the pixel's footprint in cells), chosen by the
-#: supersampling measurements of docs/texturing.md
-AA_SHARPNESS = 0.73
+#: c of the octave weight exp(-c f^2) (f: the pixel's footprint in cells) per sum, chosen
+#: by the supersampling measurements of docs/texturing.md (the nonlinear sums keep more
+#: of their fine octaves: |n| is filtered over the pixel besides)
+AA_SHARPNESS = {"fbm": 0.73, "turbulence": 0.55, "ridged": 0.5}
 
 
 class Fractal(Footprinted):
@@ -208,7 +209,8 @@ def emit_octave_loop(
         if fractal.antialias:
             w = f"w{r}"
             em.line(f"        const realv fp{r} = {stretches[r]} * (real_t)o.freq;")
-            em.line(f"        realv {w} = tl_aa_weight(fp{r}, (real_t){AA_SHARPNESS!r});")
+            c = AA_SHARPNESS[kind]
+            em.line(f"        realv {w} = tl_aa_weight(fp{r}, (real_t){c!r});")
             em.line(f"        realv {n} = (realv)((real_t)0);")
             if filtered:
                 em.line(f"        realv {a} = (realv)((real_t){mean!r});")
@@ -394,7 +396,8 @@ def fbm(
         1e75 so the weights fit float32; gains above 1 weigh the fine octaves most).
     antialias : bool
         Band-limit the sum (Perlin or 2D value noise bases): octave ``k`` is weighted by
-        ``exp(-0.73 f_k^2)``, ``f_k`` a pixel's footprint in its cells (the render's pixel
+        ``exp(-c f_k^2)`` (``c`` 0.73; 0.55 for turbulence, 0.5 for ridged), ``f_k`` a
+        pixel's footprint in its cells (the render's pixel
         size through the coordinates' derivatives, so warps and scales count), and
         octaves below 1e-3 in every pixel are not evaluated. Samples at points
         (:meth:`~texlib.Field.sample`) have no footprint and stay point-sampled.
