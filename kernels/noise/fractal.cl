@@ -167,12 +167,16 @@ TL_INLINE void tl_ridged_step_d(realv *prev, realv *dprev, realv *dacc, realv n,
 
 #define TL_AA_CUTOFF ((real_t)1e-3)
 
-// Weights and the Gaussian model need a few digits, not every bit: the native exponential
-// (float only; double keeps exp).
+// Weights and the Gaussian model need a few digits, not every bit: the native exponential,
+// reciprocal square root and reciprocal (float only; double keeps the exact ones).
 #if TL_REAL_DOUBLE
 #define _TL_AA_EXP exp
+#define _TL_AA_RSQRT rsqrt
+#define _TL_AA_RECIP(x) ((real_t)1 / (x))
 #else
 #define _TL_AA_EXP native_exp
+#define _TL_AA_RSQRT native_rsqrt
+#define _TL_AA_RECIP native_recip
 #endif
 
 TL_INLINE realv tl_aa_weight(realv footprint, real_t c)
@@ -200,10 +204,11 @@ TL_INLINE realv tl_aa_abs(realv n, realv grad2, realv footprint, realv w, real_t
     const realv m = w * n, w2 = w * w;
     const realv lost = (real_t)1 - w;
     const realv s2 = w2 * grad2 * footprint * footprint * (real_t)(1.0 / 12.0) + lost * lost * var;
-    const realv s = TL_SQRT(TL_FMAX(s2, (realv)((real_t)1e-30)));
-    const realv u = TL_FABS(m) / (s * (real_t)1.41421356237309505);
+    const realv s2_safe = TL_FMAX(s2, (realv)((real_t)1e-30));
+    const realv inverse_s = _TL_AA_RSQRT(s2_safe), s = s2_safe * inverse_s;
+    const realv u = TL_FABS(m) * inverse_s * (real_t)0.707106781186547524;
     const realv e = _TL_AA_EXP(-u * u);
-    const realv t = (real_t)1 / ((real_t)1 + (real_t)0.3275911 * u);
+    const realv t = _TL_AA_RECIP((real_t)1 + (real_t)0.3275911 * u);
     const realv poly =
         t * ((real_t)0.254829592 +
              t * ((real_t)-0.284496736 +
