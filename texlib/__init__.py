@@ -13,7 +13,7 @@ device installed from PyPI) or any other OpenCL device.
 
 from __future__ import annotations
 
-from . import filters, io, materials, raster, resample
+from . import filters, io, light, materials, raster, resample
 from ._runtime.context import clear_caches
 from .colour import (
     blend,
@@ -57,6 +57,10 @@ from .generators import (
 from .graph import (
     Field,
     abs,  # noqa: F401 (tl.abs, kept out of __all__: a star import must not shadow abs)
+    acos,
+    asin,
+    atan,
+    atan2,
     clamp,
     coords,
     cos,
@@ -94,6 +98,7 @@ from .image import (
     sharpen,
     sobel,
 )
+from .light import shade
 from .raster import fill_polygon, fill_triangles, seed_fill
 from .surface import ambient_occlusion, curvature, normal_map
 from .surface.material import Material, material
@@ -113,7 +118,11 @@ __all__ = [
     "Material",
     "MissingFileError",
     "TexlibError",
+    "acos",
     "ambient_occlusion",
+    "asin",
+    "atan",
+    "atan2",
     "bands",
     "blend",
     "bounds",
@@ -140,6 +149,7 @@ __all__ = [
     "io",
     "laplacian",
     "levels",
+    "light",
     "linear_to_srgb",
     "log",
     "marble",
@@ -165,6 +175,7 @@ __all__ = [
     "sample_bilinear",
     "seed_fill",
     "select",
+    "shade",
     "sharpen",
     "show_source",
     "sin",

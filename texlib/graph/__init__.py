@@ -4,6 +4,10 @@ rendering (pixel grids with halos, points)."""
 from .field import Arity, Field, Packed, Refs, RowFusion
 from .ops import (
     abs,
+    acos,
+    asin,
+    atan,
+    atan2,
     clamp,
     coords,
     cos,
@@ -34,6 +38,10 @@ __all__ = [
     "Refs",
     "RowFusion",
     "abs",
+    "acos",
+    "asin",
+    "atan",
+    "atan2",
     "clamp",
     "coords",
     "cos",

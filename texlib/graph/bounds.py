@@ -168,6 +168,16 @@ def op_interval(op: str, ins: Sequence[Interval]) -> Interval:
         if hi <= 0:
             return ANY
         return (math.log(lo) if lo > 0 else -INF, _safe(math.log, hi, INF))
+    if op == "asin":
+        lo, hi = ins[0]
+        return (math.asin(max(lo, -1.0)), math.asin(min(hi, 1.0))) if lo <= 1 and hi >= -1 else ANY
+    if op == "acos":
+        lo, hi = ins[0]
+        return (math.acos(min(hi, 1.0)), math.acos(max(lo, -1.0))) if lo <= 1 and hi >= -1 else ANY
+    if op == "atan":
+        return (math.atan(ins[0][0]), math.atan(ins[0][1]))
+    if op == "atan2":
+        return (-math.pi, math.pi)
     if op == "mix":  # a + (b - a) t: between a and b while t is in [0, 1]
         a, b, t = ins
         if t[0] >= 0 and t[1] <= 1:

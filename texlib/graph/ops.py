@@ -30,7 +30,11 @@ __all__ = [
     "PowInt",
     "Stack",
     "abs",
+    "acos",
     "as_field",
+    "asin",
+    "atan",
+    "atan2",
     "binary",
     "channel",
     "clamp",
@@ -164,6 +168,10 @@ _OPS = {
     "sqrt": ("TL_SQRT({0})", "real"),
     "exp": ("TL_EXP({0})", "real"),
     "log": ("TL_LOG({0})", "real"),
+    "asin": ("asin({0})", "real"),
+    "acos": ("acos({0})", "real"),
+    "atan": ("atan({0})", "real"),
+    "atan2": ("atan2({0}, {1})", "real"),
     "mix": ("({0} + ({1} - {0}) * {2})", "real"),
     "smoothstep": ("tl_smoothstep({0}, {1}, {2})", "real"),
     # masks: 1 where the comparison holds, else 0 (NaN compares false); {T} is the result type
@@ -378,6 +386,9 @@ def _op_derivative(node: Op, d: Sequence[Field | None]) -> Field | None:
         t = clamp((x - e0) / width, 0.0, 1.0)
         raw = dv.sub(dv.sub(dx, de0), dv.mul((x - e0) / width, dv.sub(de1, de0)))
         return dv.mul(6.0 * t * (1.0 - t) / width, raw)
+    if op == "atan2":  # (x y' - y x') / (x^2 + y^2)
+        dy, dx = d
+        return dv.mul(dv.sub(dv.mul(a[1], dy), dv.mul(a[0], dx)), 1.0 / (a[0] * a[0] + a[1] * a[1]))
     if op == "pow":  # a^b (b' ln a + b a' / a)
         da, db = d
         term_a = dv.mul(a[1] * Op("pow", (a[0], a[1] - 1.0)), da)
@@ -395,6 +406,9 @@ _UNARY: dict[str, Callable[[Field, Field], Field]] = {
     "sqrt": lambda a, f: 0.5 / f,
     "exp": lambda a, f: f,
     "log": lambda a, f: 1.0 / a,
+    "asin": lambda a, f: 1.0 / sqrt(1.0 - a * a),
+    "acos": lambda a, f: -1.0 / sqrt(1.0 - a * a),
+    "atan": lambda a, f: 1.0 / (1.0 + a * a),
 }
 _PIECEWISE_CONSTANT = frozenset({"floor", "lt", "le", "gt", "ge", "step"})
 
@@ -558,6 +572,26 @@ def exp(a: Field | float) -> Field:
 def log(a: Field | float) -> Field:
     """Natural logarithm of ``a`` (NaN below 0, -inf at 0)."""
     return _function("log", a, names=("a",))
+
+
+def asin(a: Field | float) -> Field:
+    """Arc sine of ``a`` in [-pi/2, pi/2] (NaN outside [-1, 1])."""
+    return _function("asin", a, names=("a",))
+
+
+def acos(a: Field | float) -> Field:
+    """Arc cosine of ``a`` in [0, pi] (NaN outside [-1, 1])."""
+    return _function("acos", a, names=("a",))
+
+
+def atan(a: Field | float) -> Field:
+    """Arc tangent of ``a`` in (-pi/2, pi/2)."""
+    return _function("atan", a, names=("a",))
+
+
+def atan2(y: Field | float, x: Field | float) -> Field:
+    """The angle of the point ``(x, y)`` in [-pi, pi] (OpenCL and NumPy's ``atan2(y, x)``)."""
+    return _function("atan2", y, x, names=("y", "x"))
 
 
 def minimum(a: Field | float, b: Field | float) -> Field:

@@ -1,0 +1,9 @@
+"""Lights and shading: the lecture notes' illumination model (ambient, Lambert, Phong or
+Blinn specular, attenuation), as graph nodes and in float64, and their shadow test."""
+
+from .model import MODELS
+from .rays import ray_sphere
+from .shading import shade, shade_point
+from .sources import Light, directional, point
+
+__all__ = ["MODELS", "Light", "directional", "point", "ray_sphere", "shade", "shade_point"]
