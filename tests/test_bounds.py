@@ -32,6 +32,7 @@ def _fields():
         "voronoi-manhattan": tl.voronoi(scale=3, seed=2, metric="manhattan"),
         "colour": tl.ramp(n * 0.5 + 0.5, [(0, "#203040"), (1, (0.9, 0.5, 0.1))]),
         "select": tl.select(n > 0, v, 2 * n),
+        "inverse-trig": tl.asin(0.9 * n) + tl.acos(v) + tl.atan(5 * n) + tl.atan2(n, v),
         "material-height": tl.materials.rock(seed=1).height,
     }
 

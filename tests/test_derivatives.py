@@ -138,6 +138,10 @@ def _compositions():
         "blend": tl.blend(tl.stack(x, y, 0.5), tl.stack(y, n, x), "overlay", opacity=0.7),
         "fbm-of-any": tl.fbm(tl.sin(7 * x) * y + n, octaves=3),
         "abs-neg": -tl.abs(x - 0.5) * y,
+        "inverse-trig": tl.atan2(y - 0.3, x - 0.6)
+        + tl.asin(0.9 * x)
+        + tl.acos(0.8 * y)
+        + tl.atan(3 * x),
     }
 
 

@@ -7,6 +7,8 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
+
 from .._runtime.validate import check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
 
@@ -25,6 +27,8 @@ class Light:
 
 
 def _vector(name: str, value: object) -> tuple[float, float, float]:
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
     if isinstance(value, str) or not isinstance(value, Sequence) or len(value) != 3:
         raise ArgumentTypeError(f"{name} must be three numbers (x, y, z), got {value!r}")
     x, y, z = (check_real(f"{name}[{i}]", v) for i, v in enumerate(value))
