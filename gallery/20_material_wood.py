@@ -1,7 +1,7 @@
 """Material: wood
 
 Growth rings wobbled by noise, fibres stretched along the grain. Tileable; shown as its base
-colour beside its normal map (OpenGL convention).
+colour, its normal map (OpenGL convention) and lit on a sphere.
 """
 
 import texlib as tl

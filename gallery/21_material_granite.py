@@ -1,7 +1,7 @@
 """Material: granite
 
-Voronoi crystals of random shade over mottled fBm. Tileable; shown as its base colour beside
-its normal map (OpenGL convention).
+Voronoi crystals of random shade over mottled fBm. Tileable; shown as its base colour, its
+normal map (OpenGL convention) and lit on a sphere.
 """
 
 import texlib as tl

@@ -1,7 +1,7 @@
 """Material: brick wall
 
 Bevelled bricks in a running bond, varied and grimy, in sunken mortar. Tileable; shown as
-its base colour beside its normal map (OpenGL convention).
+its base colour, its normal map (OpenGL convention) and lit on a sphere.
 """
 
 import texlib as tl

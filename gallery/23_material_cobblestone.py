@@ -1,7 +1,7 @@
 """Material: cobblestone
 
-Voronoi stones domed by F2 - F1, dark earth in the gaps. Tileable; shown as its base colour
-beside its normal map (OpenGL convention).
+Voronoi stones domed by F2 - F1, dark earth in the gaps. Tileable; shown as its base colour,
+its normal map (OpenGL convention) and lit on a sphere.
 """
 
 import texlib as tl

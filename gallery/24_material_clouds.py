@@ -1,7 +1,7 @@
 """Material: clouds
 
-fBm cloud cover over a blue sky. Tileable; shown as its base colour beside its normal map
-(OpenGL convention).
+fBm cloud cover over a blue sky. Tileable; shown as its base colour, its normal map (OpenGL
+convention) and lit on a sphere.
 """
 
 import texlib as tl

@@ -1,7 +1,7 @@
 """Material: rock
 
-Warped ridged noise, lighter on the heights. Tileable; shown as its base colour beside its
-normal map (OpenGL convention).
+Warped ridged noise, lighter on the heights. Tileable; shown as its base colour, its normal
+map (OpenGL convention) and lit on a sphere.
 """
 
 import texlib as tl

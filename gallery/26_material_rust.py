@@ -1,7 +1,7 @@
 """Material: rust
 
 Bare steel (metallic) eaten by raised, rough rust patches. Tileable; shown as its base
-colour beside its normal map (OpenGL convention).
+colour, its normal map (OpenGL convention) and lit on a sphere.
 """
 
 import texlib as tl

@@ -89,13 +89,15 @@ def test_gallery_renders_every_panel_and_an_index(tmp_path, capsys):
     assert len(names) == 26
     for name in names:
         img = read_image(tmp_path / f"{name}.png")
-        # materials: the base colour beside the normal map, in colour
-        assert img.shape[:2] == ((32, 64) if "_material_" in name else (32, 32))
+        # materials: the base colour, the normal map and the lit sphere, in colour
+        assert img.shape[:2] == ((32, 96) if "_material_" in name else (32, 32))
         assert img.max() > img.min()  # not blank
         if "_material_" in name:
-            colour, normal = img[:, :32].astype(float), img[:, 32:].astype(float)
+            colour, normal = img[:, :32].astype(float), img[:, 32:64].astype(float)
+            lit = img[:, 64:].astype(float)
             assert np.ptp(colour, axis=-1).max() > 0  # not grey
             assert abs(normal[..., 2].mean() - 255) < abs(normal[..., 0].mean() - 255)  # z up
+            assert lit[16, 16].mean() > lit[1, 1].mean()  # the sphere is lit, the sky dark
     index = (tmp_path / "index.html").read_text()
     for title in (
         "Pure noise",

@@ -13,7 +13,7 @@ device installed from PyPI) or any other OpenCL device.
 
 from __future__ import annotations
 
-from . import filters, io, light, materials, raster, resample
+from . import filters, io, light, mapping, materials, raster, resample
 from ._runtime.context import clear_caches
 from .colour import (
     blend,
@@ -99,9 +99,12 @@ from .image import (
     sobel,
 )
 from .light import shade
+from .preview import preview
 from .raster import fill_polygon, fill_triangles, seed_fill
 from .surface import ambient_occlusion, curvature, normal_map
 from .surface.material import Material, material
+
+map = mapping
 
 __version__ = "0.1.0"
 
@@ -152,6 +155,7 @@ __all__ = [
     "light",
     "linear_to_srgb",
     "log",
+    "mapping",
     "marble",
     "material",
     "materials",
@@ -165,6 +169,7 @@ __all__ = [
     "perlin",
     "planar_uv",
     "precompile",
+    "preview",
     "ramp",
     "raster",
     "remap",

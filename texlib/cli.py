@@ -113,22 +113,22 @@ def _square_cells(
 
 def cmd_render(args: argparse.Namespace) -> int:
     """Render the field a Python file defines."""
-    from .gallery import build_progress, render_panel
+    from .gallery import build_progress, kernels_of, render_panel
     from .graph.precompile import precompile
     from .io import write_image
     from .surface.material import Material
 
     subject = _load_user_field(args.file, args.traceback)
     report = _reporter(args)
-    kernel = subject.render_field() if isinstance(subject, Material) else subject
-    if kernel is not None:
-        precompile([kernel], precision=args.precision, jobs=1, progress=build_progress(report))
+    precompile(
+        kernels_of(subject), precision=args.precision, jobs=1, progress=build_progress(report)
+    )
     region = _square_cells(args.size, args.region, args.stretch)
     start = time.perf_counter()
     if isinstance(subject, Material):
         if args.tiled or args.pyramid:
             raise InvalidArgumentError(
-                "a material renders to a plain image (its colour beside its normal map); "
+                "a material renders to a plain image (its colour, normal map and lit sphere); "
                 "save its maps with Material.save"
             )
         field: Field | None = None

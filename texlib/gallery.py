@@ -2,8 +2,8 @@
 
 A panel is a Python script in ``gallery/`` that defines ``field`` (a :class:`~texlib.Field`
 with values in [0, 1], grey or colour) or ``material`` (a :class:`~texlib.Material`, shown
-as its base colour beside its normal map); its docstring's first line is the title, the
-rest its definition.
+as its base colour, its normal map and lit on a sphere); its docstring's first line is the
+title, the rest its definition.
 Scripts are found in the installed package (``texlib/gallery``) or in a checkout's
 ``gallery/`` folder.
 """
@@ -33,7 +33,7 @@ __all__ = [
     "Panel",
     "build_gallery",
     "gallery_dir",
-    "kernel_of",
+    "kernels_of",
     "load_field",
     "panels",
     "render_panel",
@@ -67,9 +67,15 @@ def load_field(path: str | os.PathLike[str]) -> tuple[Field | Material, str]:
     return field_of(namespace, path), doc
 
 
-def kernel_of(subject: Field | Material) -> Field | None:
-    """The field whose kernel renders the panel (for precompiling)."""
-    return subject.render_field() if isinstance(subject, Material) else subject
+def kernels_of(subject: Field | Material) -> list[Field]:
+    """The fields whose kernels render the panel (for precompiling): a field itself, or a
+    material's maps and its lit preview."""
+    if isinstance(subject, Material):
+        from .preview import preview_field
+
+        maps = subject.render_field()
+        return [preview_field(subject), *([maps] if maps is not None else [])]
+    return [subject]
 
 
 def render_panel(
@@ -79,15 +85,18 @@ def render_panel(
     region: tuple[float, float, float, float] | None = None,
     precision: str = "float32",
 ) -> np.ndarray:
-    """The panel's image: a field's render, or a material's sRGB-encoded base colour beside
-    its normal map (``(rows, 2 cols, 3)``)."""
+    """The panel's image: a field's render, or a material's sRGB-encoded base colour, its
+    normal map and its lit preview on a sphere side by side (``(rows, 3 cols, 3)``)."""
     import numpy as np
 
     if not isinstance(subject, Material):
         return subject.render(shape, region=region, precision=precision)
+    from .preview import preview_field
+
     maps = subject.render(shape, region=region)
     colour = encode_srgb(maps["base_color"]).astype(np.float32)
-    return np.concatenate([colour, maps["normal"]], axis=1)
+    lit = encode_srgb(np.clip(preview_field(subject).render(shape), 0.0, 1.0)).astype(np.float32)
+    return np.concatenate([colour, maps["normal"], lit], axis=1)
 
 
 def field_of(namespace: dict[str, object], path: str | os.PathLike[str]) -> Field:
@@ -121,7 +130,7 @@ class Panel:
     expression: str
     image: str
     seconds: float
-    wide: bool = False  #: two squares side by side (a material's colour and normal map)
+    wide: bool = False  #: three squares side by side (a material's colour, normal, preview)
 
 
 def build_progress(
@@ -176,7 +185,7 @@ def build_gallery(
     out.mkdir(parents=True, exist_ok=True)
     scripts = panels()
     loaded = [load_field(script) for script in scripts]
-    kernels = [f for f in (kernel_of(subject) for subject, _ in loaded) if f is not None]
+    kernels = [f for subject, _ in loaded for f in kernels_of(subject)]
     precompile(kernels, jobs=jobs, progress=build_progress(progress))
     done = []
     for i, (script, (subject, doc)) in enumerate(zip(scripts, loaded, strict=True), 1):
@@ -235,7 +244,7 @@ def _contact_sheet(
 def _index_html(done: Sequence[Panel], size: int) -> str:
     cards = "\n".join(
         f"""  <figure{' class="wide"' if p.wide else ""}>
-    <img src="{html.escape(p.image)}" width="{512 if p.wide else 256}" height="256"
+    <img src="{html.escape(p.image)}" width="{768 if p.wide else 256}" height="256"
       alt="{html.escape(p.title)}">
     <figcaption><b>{html.escape(p.title)}</b><br>{html.escape(p.definition)}<br>
     <code>{html.escape(p.expression)}</code><br>
@@ -246,11 +255,11 @@ def _index_html(done: Sequence[Panel], size: int) -> str:
     return f"""<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>texlib gallery</title>
 <style>body{{font-family:sans-serif;margin:2em}} figure{{display:inline-block;width:280px;
-vertical-align:top;margin:0 1em 2em 0}} figure.wide{{width:536px}}
+vertical-align:top;margin:0 1em 2em 0}} figure.wide{{width:792px}}
 code{{font-size:75%}}</style></head>
 <body><h1>texlib gallery</h1>
 <p>The noise and formula panels of the lecture notes (docs/lectures.md), then texlib's
-materials (base colour beside the normal map), each rendered by one fused OpenCL kernel;
+materials (base colour, normal map, lit on a sphere), each rendered by one fused OpenCL kernel;
 times are one {size}x{size} render after the kernel was built.</p>
 {cards}
 </body></html>

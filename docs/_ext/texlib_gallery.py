@@ -11,20 +11,20 @@ SIZE = 192
 
 def _write_page(app) -> None:
     import texlib as tl
-    from texlib.gallery import kernel_of, load_field, panels, render_panel
+    from texlib.gallery import kernels_of, load_field, panels, render_panel
     from texlib.io import write_image
 
     out = Path(app.srcdir) / "_generated" / "gallery"
     out.mkdir(parents=True, exist_ok=True)
     scripts = panels()
     loaded = [load_field(script) for script in scripts]
-    tl.precompile([f for f in (kernel_of(subject) for subject, _ in loaded) if f is not None])
+    tl.precompile([f for subject, _ in loaded for f in kernels_of(subject)])
     lines = [
         "Gallery",
         "=======",
         "",
         "The lecture notes' noise and formula panels (:doc:`/lectures`), then the materials of "
-        ":doc:`/texturing` (base colour beside the normal map), each the ``field`` or "
+        ":doc:`/texturing` (base colour, normal map and lit on a sphere), each the ``field`` or "
         "``material`` of one script in ``gallery/``, rendered by one fused OpenCL kernel when "
         f"this site was built ({SIZE}x{SIZE}; ``texlib gallery`` renders them at any size).",
         "",

@@ -1,0 +1,244 @@
+"""Lit previews: a material (or a colour field) on a sphere over a ground plane, or on the
+plane alone, by ray casting each pixel through the field graph.
+
+The lecture notes' ray casting: one primary ray per pixel from the camera, its first hit
+(the sphere by :mod:`texlib.light.rays`' cancellation-free quadratic, the ground plane
+``y = -1`` by one division), and the illumination model (:func:`texlib.shade`) there. The
+sphere is mapped spherically (:func:`texlib.map.spherical`), the plane planarly; the
+material's normal map perturbs the surface normal in the tangent frame of the mapping
+(``T`` along increasing ``u``, ``B`` up the texture, ``N`` out of the surface). Shadows: the
+ground asks, per pixel and light, whether the ray towards the light meets the sphere.
+
+Shading from the material: diffuse ``Pd = base (1 - metallic)``; a normalised Blinn
+highlight ``Ks = F0 (n + 8) / (8 pi)``, ``n = 2 / alpha^2 - 2``, ``alpha = roughness^2``,
+``F0 = mix(0.04, base, metallic)``; ambient ``0.2 ao base``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from ._runtime.context import ContextArg
+from ._runtime.validate import check_choice, check_int
+from .errors import ArgumentTypeError
+from .graph import ops
+from .graph.field import Field
+from .graph.ops import Stack
+from .graph.substitute import at_coordinates
+from .light.shading import shade
+from .light.sources import Light, directional
+from .mapping import planar, spherical
+from .surface.material import Material, material
+
+__all__ = ["SHAPES", "preview", "preview_field"]
+
+SHAPES = ("sphere", "plane")
+_EYE = (0.0, 1.2, 4.4)
+_TARGET = (0.0, -0.2, 0.0)
+_FOV = math.radians(34.0)
+_GROUND = -1.0
+_GROUND_EXTENT = 6.0
+
+
+def _default_lights() -> list[Light]:
+    return [
+        directional((-0.6, 1.0, 0.8), intensity=2.6, color=(1.0, 0.96, 0.9)),
+        directional((0.8, 0.3, -0.2), intensity=0.5, color=(0.7, 0.8, 1.0)),
+    ]
+
+
+def _cross(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float]:
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _unit(v: Sequence[float]) -> tuple[float, float, float]:
+    length = math.sqrt(sum(c * c for c in v))
+    return (v[0] / length, v[1] / length, v[2] / length)
+
+
+def _camera_ray() -> tuple[tuple[float, float, float], list[Field]]:
+    """The eye and each pixel's ray direction (perspective, over the unit square)."""
+    x, y = ops.coords()
+    sx, sy = 2.0 * x - 1.0, 1.0 - 2.0 * y
+    forward = _unit([t - e for t, e in zip(_TARGET, _EYE, strict=True)])
+    right = _unit(_cross(forward, (0.0, 1.0, 0.0)))
+    up = _cross(right, forward)
+    k = math.tan(_FOV / 2)
+    direction = [f + k * (sx * r + sy * u) for f, r, u in zip(forward, right, up, strict=True)]
+    return _EYE, direction
+
+
+def _dot(a: Sequence[Field | float], b: Sequence[Field | float]) -> Field:
+    return ops.as_field(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
+
+
+def _sphere_hit(origin: Sequence[Field | float], d: Sequence[Field | float]) -> tuple[Field, Field]:
+    """``(hit, t)`` of the ray against the unit sphere at the origin (nearest root; ``hit`` a
+    0/1 mask), by the discriminant from the ray's distance to the centre."""
+    a = _dot(d, d)
+    half_b = _dot(origin, d)
+    closest = [o - (half_b / a) * c for o, c in zip(origin, d, strict=True)]
+    disc = a * (1.0 - _dot(closest, closest))
+    root = ops.sqrt(ops.maximum(disc, 0.0))
+    q = -(half_b + ops.select(half_b < 0, -root, root))
+    c = _dot(origin, origin) - 1.0
+    t = ops.minimum(q / a, c / ops.select(ops.abs(q) > 0, q, 1.0))
+    return (disc >= 0) * (t > 0), t
+
+
+def _maps(subject: Material | Field) -> Material:
+    if isinstance(subject, Material):
+        return subject
+    if isinstance(subject, Field):
+        return material(base_color=subject, height=0.0, roughness=0.5)
+    raise ArgumentTypeError(
+        f"subject must be a texlib Material or Field, got {type(subject).__name__}"
+    )
+
+
+def _surface(
+    mat: Material,
+    u: Field,
+    v: Field,
+    n: Sequence[Field | float],
+    t: Sequence[float | Field],
+    lights: Sequence[Light],
+    position: Sequence[Field | float],
+    view: Sequence[Field],
+) -> Field:
+    """The material at ``(u, v)`` on a surface with normal ``n`` and tangent ``t``, lit."""
+    together = Stack([mat.base_color, mat.normal, mat.roughness, mat.metallic, mat.ao])
+    sampled = at_coordinates(together, u, v)  # one copy: the maps share their work
+    base, encoded = sampled[0:3], sampled[3:6]
+    roughness, metallic, ao = sampled[6], sampled[7], sampled[8]
+    bitangent = [  # n x t: up the texture
+        n[1] * t[2] - n[2] * t[1],
+        n[2] * t[0] - n[0] * t[2],
+        n[0] * t[1] - n[1] * t[0],
+    ]
+    tx, ty, tz = (2.0 * c - 1.0 for c in ops.split(encoded))
+    perturbed = ops.stack(
+        *(tx * a + ty * b + tz * c for a, b, c in zip(t, bitangent, n, strict=True))
+    )
+    alpha = ops.maximum(roughness * roughness, 0.03)
+    shininess = 2.0 / (alpha * alpha) - 2.0
+    f0 = ops.mix(0.04, base, metallic)
+    return shade(
+        perturbed,
+        lights=lights,
+        position=ops.stack(*position),
+        view=ops.stack(*view),
+        ambient=0.2 * ao,
+        ambient_reflectance=base,
+        diffuse=base * (1.0 - metallic),
+        specular=f0 * ((shininess + 8.0) * (1.0 / (8.0 * math.pi))),
+        shininess=shininess,
+        model="blinn",
+    )
+
+
+def preview_field(
+    subject: Material | Field,
+    shape: str = "sphere",
+    *,
+    lights: Sequence[Light] | None = None,
+    background: object = (0.02, 0.022, 0.026),
+    scale: float = 2.0,
+) -> Field:
+    """The preview as a field over the unit square (3 channels, linear RGB): what
+    :func:`preview` renders."""
+    check_choice("shape", shape, SHAPES)
+    mat = _maps(subject)
+    lights = _default_lights() if lights is None else list(lights)
+    eye, d = _camera_ray()
+    inverse = 1.0 / ops.sqrt(_dot(d, d))
+    d = [c * inverse for c in d]
+    view = [-c for c in d]
+    sky = ops.as_field(background, "background")
+    # the ground: y = -1, in front of the eye, out to a disc of the extent
+    t_ground = (_GROUND - eye[1]) / ops.select(d[1] < 0, d[1], -1.0)
+    ground_point = [e + t_ground * c for e, c in zip(eye, d, strict=True)]
+    on_ground = (d[1] < 0) * (
+        ground_point[0] * ground_point[0] + ground_point[2] * ground_point[2] < _GROUND_EXTENT**2
+    )
+    up = (ops.as_field(0.0), ops.as_field(1.0), ops.as_field(0.0))
+    if shape == "plane":
+        u, v = planar(ops.stack(*ground_point), u_axis=(1, 0, 0), v_axis=(0, 0, 1), size=scale)
+        lit = _surface(mat, u, v, up, (1.0, 0.0, 0.0), lights, ground_point, view)
+        fade = ops.clamp(2.0 - t_ground * (2.0 / (_GROUND_EXTENT + 3.0)), 0.0, 1.0)
+        return ops.mix(sky, lit, on_ground * fade)
+    hit, t = _sphere_hit(eye, d)
+    point = [e + t * c for e, c in zip(eye, d, strict=True)]
+    normal = point  # the unit sphere: the point is its normal
+    u, v = spherical(ops.stack(*point))
+    tangent_length = ops.sqrt(point[2] * point[2] + point[0] * point[0])
+    safe = ops.maximum(tangent_length, 1e-6)
+    tangent = (point[2] / safe, ops.as_field(0.0), -point[0] / safe)
+    sphere = _surface(mat, u, v, normal, tangent, lights, point, view)
+    # the ground in grey, darkened where the sphere shadows each light
+    ground_albedo = 0.35
+    ground = 0.2 * ground_albedo * (1 + 0 * sky)
+    for light in lights:
+        if light.kind == "directional":
+            towards = [ops.as_field(c) for c in light.vector]
+        else:
+            towards = [c - g for c, g in zip(light.vector, ground_point, strict=True)]
+            inv = 1.0 / ops.sqrt(_dot(towards, towards))
+            towards = [c * inv for c in towards]
+        blocked, _ = _sphere_hit(ground_point, towards)
+        cos_theta = ops.maximum(towards[1], 0.0)
+        intensity = light.intensity / light.K
+        colour = ops.as_field(light.color)
+        ground = ground + (1.0 - blocked) * cos_theta * (ground_albedo * intensity) * colour
+    fade = ops.clamp(2.0 - t_ground * (2.0 / (_GROUND_EXTENT + 3.0)), 0.0, 1.0)
+    backdrop = ops.mix(sky, ground, on_ground * fade)
+    return ops.select(hit, sphere, backdrop)
+
+
+def preview(
+    subject: Material | Field,
+    shape: str = "sphere",
+    *,
+    size: int = 512,
+    lights: Sequence[Light] | None = None,
+    background: object = (0.02, 0.022, 0.026),
+    scale: float = 2.0,
+    ctx: ContextArg = None,
+) -> np.ndarray:
+    """Render ``subject`` lit, as Material Maker and Substance preview materials.
+
+    Parameters
+    ----------
+    subject : Material or Field
+        A material (its base colour, normal map, roughness, metallic and AO are used) or a
+        colour field (taken as the base colour of a flat, half-rough material).
+    shape : {"sphere", "plane"}
+        A unit sphere resting on a grey ground plane that its shadows fall on, or the
+        material tiled over the ground (``scale`` scene units per tile).
+    size : int
+        Pixels per side, in [1, 8192].
+    lights : sequence of Light, optional
+        Default: a warm key light above left and a cool fill (directional).
+    background : colour
+        Where rays meet nothing (linear RGB).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(size, size, 3)`` float32 linear RGB (encode with ``colorspace="linear"`` when
+        writing 8-bit files).
+
+    Examples
+    --------
+    >>> import texlib as tl
+    >>> img = tl.preview(tl.materials.marble(seed=1), size=64)
+    >>> img.shape, img.dtype.name
+    ((64, 64, 3), 'float32')
+    """
+    size = check_int("size", size, low=1, high=8192)
+    return preview_field(subject, shape, lights=lights, background=background, scale=scale).render(
+        (size, size), ctx=ctx
+    )
