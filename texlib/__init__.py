@@ -104,6 +104,7 @@ from .raster import fill_polygon, fill_triangles, seed_fill
 from .surface import ambient_occlusion, curvature, normal_map
 from .surface.material import Material, material
 
+# tl.map.spherical, ...; kept out of __all__: a star import must not shadow map
 map = mapping
 
 __version__ = "0.1.0"
