@@ -81,6 +81,7 @@ def test_render_tiled_pyramid(tmp_path, capsys):
     assert "--bits" in capsys.readouterr().err
 
 
+@pytest.mark.slow  # 44 kernels to build: run with the slow tests (CI runs both)
 def test_gallery_renders_every_panel_and_an_index(tmp_path, capsys):
     from texlib.gallery import panels
 
@@ -205,3 +206,15 @@ def test_piped_runs_print_the_result_only_and_quiet_nothing(tmp_path):
     assert done.stdout.startswith("wrote a.png") and "compiling" not in done.stdout
     quiet = _texlib("render", "tex.py", "-o", "b.png", "--size", "16x8", "-q", cwd=tmp_path)
     assert quiet.returncode == 0 and quiet.stdout == "" and (tmp_path / "b.png").exists()
+
+
+def test_a_field_panel_and_a_material_panel_render():
+    from texlib.gallery import gallery_dir, kernels_of, load_field, render_panel
+
+    field, doc = load_field(gallery_dir() / "12_marble.py")
+    assert doc.startswith("Marble") and render_panel(field, (16, 16)).shape == (16, 16)
+    material, doc = load_field(gallery_dir() / "19_material_marble.py")
+    assert isinstance(material, tl.Material) and doc.startswith("Material: marble")
+    assert len(kernels_of(material)) == 2  # its maps and its lit preview
+    panel = render_panel(material, (16, 16))
+    assert panel.shape == (16, 48, 3) and panel.min() >= 0 and panel.max() <= 1

@@ -29,6 +29,7 @@ def test_docstring_examples(name, tmp_path, monkeypatch):
     assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed"
 
 
+@pytest.mark.slow  # renders materials and previews: run with the slow tests (CI runs both)
 def test_readme_python_blocks_run_in_order(tmp_path, monkeypatch):
     """The README's tour is true: its Python blocks run, one after the other."""
     import re
