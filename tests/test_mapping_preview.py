@@ -9,7 +9,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 import texlib as tl
-from texlib.preview import _EYE, _FOV, _TARGET
+from texlib.preview import _CUBE_YAW, _EYE, _FOV, _TARGET, _ZOOM
 
 RNG = np.random.default_rng(5)
 
@@ -86,7 +86,7 @@ def test_box_mapping_takes_the_dominant_face_and_blends_at_the_seams():
     assert_allclose(edge, 0.5 * (want + want_x), atol=1e-6)
 
 
-def _camera_rays(size):
+def _camera_rays(size, zoom=1.0):
     forward = np.subtract(_TARGET, _EYE)
     forward /= np.linalg.norm(forward)
     right = np.cross(forward, (0.0, 1.0, 0.0))
@@ -94,7 +94,7 @@ def _camera_rays(size):
     up = np.cross(right, forward)
     c = (np.arange(size) + 0.5) / size
     sx, sy = np.meshgrid(2 * c - 1, 1 - 2 * c)
-    k = math.tan(_FOV / 2)
+    k = math.tan(_FOV / 2) * zoom
     d = forward + k * (sx[..., None] * right + sy[..., None] * up)
     return d / np.linalg.norm(d, axis=-1, keepdims=True)
 
@@ -157,6 +157,75 @@ def test_the_sphere_shadows_the_ground_away_from_the_light():
     lit &= miss & (np.hypot(ground[..., 0], ground[..., 2]) < 4)
     assert shadowed.sum() > 20 and lit.sum() > 20
     assert img[shadowed].mean() < 0.5 * img[lit].mean()
+
+
+def _reference_box_hits(d, eye):
+    """Slab test of every ray against the turned cube, in float64 NumPy."""
+    c, s = math.cos(-_CUBE_YAW), math.sin(-_CUBE_YAW)
+    turn = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    o, v = turn @ eye, d @ turn.T
+    with np.errstate(divide="ignore"):
+        t1, t2 = (-1 - o) / v, (1 - o) / v
+    near = np.minimum(t1, t2).max(axis=-1)
+    far = np.maximum(t1, t2).min(axis=-1)
+    return (far >= np.maximum(near, 0)) & (far > 0), far - np.maximum(near, 0)
+
+
+def _reference_cylinder_hits(d, eye):
+    a = d[..., 0] ** 2 + d[..., 2] ** 2
+    b = eye[0] * d[..., 0] + eye[2] * d[..., 2]
+    c = eye[0] ** 2 + eye[2] ** 2 - 1
+    disc = b * b - a * c
+    with np.errstate(invalid="ignore"):
+        t = (-b - np.sqrt(disc)) / a
+    side = (disc >= 0) & (np.abs(eye[1] + t * d[..., 1]) <= 1)
+    t_top = (1 - eye[1]) / d[..., 1]
+    top = (t_top > 0) & ((eye[0] + t_top * d[..., 0]) ** 2 + (eye[2] + t_top * d[..., 2]) ** 2 <= 1)
+    return side | top
+
+
+@pytest.mark.parametrize("shape", ["cube", "cylinder"])
+def test_cube_and_cylinder_cover_the_pixels_whose_rays_hit_them(shape):
+    size = 64
+    d = _camera_rays(size, _ZOOM[shape])
+    eye = np.asarray(_EYE)
+    if shape == "cube":
+        hits, chord = _reference_box_hits(d, eye)
+        sure_hit, sure_miss = hits & (chord > 0.05), ~hits
+    else:
+        hits = _reference_cylinder_hits(d, eye)
+        sure_hit, sure_miss = hits, ~hits
+    lights = [tl.light.directional((0.2, 0.5, 1), intensity=1.0)]
+    img = tl.preview(tl.stack(0.9, 0.1, 0.1), shape, size=size, lights=lights, background=(0, 0, 1))
+    red = img[..., 0] > img[..., 2]
+    # leave out the pixels along the silhouette, whose centre rays graze the edges
+    edge = np.zeros_like(hits)
+    for axis in (0, 1):
+        edge |= np.diff(hits, axis=axis, prepend=hits.take([0], axis=axis)) != 0
+        edge |= np.roll(edge, 1, axis=axis)
+    sky = (~edge) & sure_miss & (d[..., 1] > -0.05)  # rays that go up miss the ground too
+    assert red[sure_hit & ~edge].all() and not red[sky].any()
+
+
+def test_the_cube_faces_are_textured_upright():
+    # a texture dark in its top half: each side face shows it dark above, bright below
+    _, y = tl.coords()
+    top_dark = tl.stack(*(tl.step(0.5, y),) * 3)
+    size = 96
+    img = tl.preview(top_dark, "cube", size=size, lights=[tl.light.directional((0, 0.3, 1))])
+    d = _camera_rays(size, _ZOOM["cube"])
+    eye = np.asarray(_EYE)
+    hits, _ = _reference_box_hits(d, eye)
+    c, s = math.cos(-_CUBE_YAW), math.sin(-_CUBE_YAW)
+    turn = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    o, v = turn @ eye, d @ turn.T
+    with np.errstate(divide="ignore"):
+        near = np.minimum((-1 - o) / v, (1 - o) / v).max(axis=-1)
+    p = o + near[..., None] * v  # the hit in the cube's frame
+    side = hits & (np.abs(p[..., 1]) < 0.999)  # not the top face
+    upper, lower = side & (p[..., 1] > 0.2), side & (p[..., 1] < -0.2)
+    assert upper.sum() > 50 and lower.sum() > 50
+    assert img[upper, 0].mean() < 0.2 * img[lower, 0].mean()  # dark above, bright below
 
 
 def test_preview_refuses_bad_arguments():

@@ -30,12 +30,12 @@ from .graph.ops import Stack
 from .graph.substitute import at_coordinates
 from .light.shading import shade
 from .light.sources import Light, directional
-from .mapping import planar, spherical
+from .mapping import cylindrical, planar, spherical
 from .surface.material import Material, material
 
 __all__ = ["SHAPES", "preview", "preview_field"]
 
-SHAPES = ("sphere", "plane")
+SHAPES = ("sphere", "cube", "cylinder", "plane")
 _EYE = (0.0, 1.2, 4.4)
 _TARGET = (0.0, -0.2, 0.0)
 _FOV = math.radians(34.0)
@@ -59,14 +59,19 @@ def _unit(v: Sequence[float]) -> tuple[float, float, float]:
     return (v[0] / length, v[1] / length, v[2] / length)
 
 
-def _camera_ray() -> tuple[tuple[float, float, float], list[Field]]:
+#: how much wider than the sphere's the view of each scene is (the cube's corners and the
+#: cylinder's rim reach further out)
+_ZOOM = {"sphere": 1.0, "plane": 1.0, "cube": 1.3, "cylinder": 1.2}
+
+
+def _camera_ray(zoom: float = 1.0) -> tuple[tuple[float, float, float], list[Field]]:
     """The eye and each pixel's ray direction (perspective, over the unit square)."""
     x, y = ops.coords()
     sx, sy = 2.0 * x - 1.0, 1.0 - 2.0 * y
     forward = _unit([t - e for t, e in zip(_TARGET, _EYE, strict=True)])
     right = _unit(_cross(forward, (0.0, 1.0, 0.0)))
     up = _cross(right, forward)
-    k = math.tan(_FOV / 2)
+    k = math.tan(_FOV / 2) * zoom
     direction = [f + k * (sx * r + sy * u) for f, r, u in zip(forward, right, up, strict=True)]
     return _EYE, direction
 
@@ -140,6 +145,110 @@ def _surface(
     )
 
 
+Vec = Sequence[Field | float]
+#: the cube's turn about the vertical axis, so that three faces show
+_CUBE_YAW = math.radians(35.0)
+
+
+def _turn(v: Vec, angle: float) -> list[Field | float]:
+    """``v`` turned by ``angle`` about the y axis."""
+    c, s = math.cos(angle), math.sin(angle)
+    return [c * v[0] + s * v[2], v[1], -s * v[0] + c * v[2]]
+
+
+def _safe(d: Field | float) -> Field:
+    """``d`` away from 0 (a ray parallel to a slab never crosses it)."""
+    f = ops.as_field(d)
+    return ops.select(ops.abs(f) < 1e-12, 1e-12, f)
+
+
+def _box_hit(origin: Vec, d: Vec) -> tuple[Field, Field]:
+    """``(hit, t)`` of the ray against the cube [-1, 1]^3 turned by _CUBE_YAW (slabs)."""
+    o, v = _turn(origin, -_CUBE_YAW), _turn(d, -_CUBE_YAW)
+    near: Field | None = None
+    far: Field | None = None
+    for k in range(3):
+        inverse = 1.0 / _safe(v[k])
+        t1, t2 = (-1.0 - o[k]) * inverse, (1.0 - o[k]) * inverse
+        lo, hi = ops.minimum(t1, t2), ops.maximum(t1, t2)
+        near = lo if near is None else ops.maximum(near, lo)
+        far = hi if far is None else ops.minimum(far, hi)
+    assert near is not None
+    assert far is not None
+    return (far >= ops.maximum(near, 0.0)) * (far > 0), ops.maximum(near, 0.0)
+
+
+def _box_frame(point: Vec) -> tuple[list[Field | float], list[Field | float], Field, Field]:
+    """Normal, tangent and ``(u, v)`` on the turned cube: each face mapped planarly, upright,
+    with a right-handed frame (``N x T`` up the texture)."""
+    p = _turn(point, -_CUBE_YAW)
+    a = [ops.abs(c) for c in p]
+    mx = (a[0] >= a[1]) * (a[0] >= a[2])
+    my = (1.0 - mx) * (a[1] >= a[2])
+    mz = (1.0 - mx) * (1.0 - my)
+    sx, sy, sz = (ops.select(c > 0, 1.0, -1.0) for c in p)
+    normal: list[Field | float] = [mx * sx, my * sy, mz * sz]
+    tangent: list[Field | float] = [my + mz * sz, 0.0, -(mx * sx)]
+    u = mx * (-sx * p[2]) + my * p[0] + mz * (sz * p[0])
+    v = mx * (-p[1]) + my * (sy * p[2]) + mz * (-p[1])
+    return _turn(normal, _CUBE_YAW), _turn(tangent, _CUBE_YAW), 0.5 * u + 0.5, 0.5 * v + 0.5
+
+
+def _cylinder_hit(origin: Vec, d: Vec) -> tuple[Field, Field]:
+    """``(hit, t)`` of the ray against the capped cylinder x^2 + z^2 <= 1, |y| <= 1."""
+    a = ops.as_field(d[0] * d[0] + d[2] * d[2])
+    half_b = ops.as_field(origin[0] * d[0] + origin[2] * d[2])
+    c = ops.as_field(origin[0] * origin[0] + origin[2] * origin[2] - 1.0)
+    disc = half_b * half_b - a * c
+    t_side = (-half_b - ops.sqrt(ops.maximum(disc, 0.0))) / _safe(a)
+    y_side = origin[1] + t_side * d[1]
+    side = (disc >= 0) * (t_side > 0) * (ops.abs(y_side) <= 1.0)
+    best = ops.select(side, t_side, 1e30)
+    for cap in (1.0, -1.0):
+        t_cap = (cap - origin[1]) / _safe(d[1])
+        x, z = origin[0] + t_cap * d[0], origin[2] + t_cap * d[2]
+        ok = (t_cap > 0) * (x * x + z * z <= 1.0) * (t_cap < best)
+        best = ops.select(ok, t_cap, best)
+    return best < 1e29, best
+
+
+def _cylinder_frame(point: Vec) -> tuple[list[Field | float], list[Field | float], Field, Field]:
+    """Normal, tangent and ``(u, v)``: the side mapped cylindrically (once around, the height
+    once), the caps planarly."""
+    x, y, z = point
+    on_cap = ops.abs(ops.as_field(y)) >= 0.9999
+    radial = ops.sqrt(ops.maximum(x * x + z * z, 1e-12))
+    cap_sign = ops.select(ops.as_field(y) > 0, 1.0, -1.0)
+    normal: list[Field | float] = [
+        ops.select(on_cap, 0.0, x / radial),
+        ops.select(on_cap, cap_sign, 0.0),
+        ops.select(on_cap, 0.0, z / radial),
+    ]
+    tangent: list[Field | float] = [
+        ops.select(on_cap, 1.0, z / radial),
+        0.0,
+        ops.select(on_cap, 0.0, -x / radial),
+    ]
+    side_u, side_v = cylindrical(ops.stack(x, y, z), height=2.0, top=1.0)
+    u = ops.select(on_cap, 0.5 * x + 0.5, side_u)
+    v = ops.select(on_cap, 0.5 - 0.5 * cap_sign * z, side_v)
+    return normal, tangent, u, v
+
+
+def _sphere_frame(point: Vec) -> tuple[list[Field | float], list[Field | float], Field, Field]:
+    """Normal (the point itself), tangent along increasing ``u`` and the spherical ``(u, v)``."""
+    u, v = spherical(ops.stack(*point))
+    radial = ops.maximum(ops.sqrt(point[2] * point[2] + point[0] * point[0]), 1e-6)
+    return list(point), [point[2] / radial, 0.0, -point[0] / radial], u, v
+
+
+_OBJECTS = {
+    "sphere": (_sphere_hit, _sphere_frame),
+    "cube": (_box_hit, _box_frame),
+    "cylinder": (_cylinder_hit, _cylinder_frame),
+}
+
+
 def preview_field(
     subject: Material | Field,
     shape: str = "sphere",
@@ -153,7 +262,7 @@ def preview_field(
     check_choice("shape", shape, SHAPES)
     mat = _maps(subject)
     lights = _default_lights() if lights is None else list(lights)
-    eye, d = _camera_ray()
+    eye, d = _camera_ray(_ZOOM[shape])
     inverse = 1.0 / ops.sqrt(_dot(d, d))
     d = [c * inverse for c in d]
     view = [-c for c in d]
@@ -164,38 +273,36 @@ def preview_field(
     on_ground = (d[1] < 0) * (
         ground_point[0] * ground_point[0] + ground_point[2] * ground_point[2] < _GROUND_EXTENT**2
     )
+    fade = ops.clamp(2.0 - t_ground * (2.0 / (_GROUND_EXTENT + 3.0)), 0.0, 1.0)
     up = (ops.as_field(0.0), ops.as_field(1.0), ops.as_field(0.0))
     if shape == "plane":
         u, v = planar(ops.stack(*ground_point), u_axis=(1, 0, 0), v_axis=(0, 0, 1), size=scale)
         lit = _surface(mat, u, v, up, (1.0, 0.0, 0.0), lights, ground_point, view)
-        fade = ops.clamp(2.0 - t_ground * (2.0 / (_GROUND_EXTENT + 3.0)), 0.0, 1.0)
         return ops.mix(sky, lit, on_ground * fade)
-    hit, t = _sphere_hit(eye, d)
+    hit_test, frame = _OBJECTS[shape]
+    hit, t = hit_test(eye, d)
     point = [e + t * c for e, c in zip(eye, d, strict=True)]
-    normal = point  # the unit sphere: the point is its normal
-    u, v = spherical(ops.stack(*point))
-    tangent_length = ops.sqrt(point[2] * point[2] + point[0] * point[0])
-    safe = ops.maximum(tangent_length, 1e-6)
-    tangent = (point[2] / safe, ops.as_field(0.0), -point[0] / safe)
-    sphere = _surface(mat, u, v, normal, tangent, lights, point, view)
-    # the ground in grey, darkened where the sphere shadows each light
+    normal, tangent, u, v = frame(point)
+    lit_object = _surface(mat, u, v, normal, tangent, lights, point, view)
+    # the ground in grey, darkened where the object shadows each light
     ground_albedo = 0.35
     ground = 0.2 * ground_albedo * (1 + 0 * sky)
     for light in lights:
         if light.kind == "directional":
             towards = [ops.as_field(c) for c in light.vector]
+            blocked, _ = hit_test(ground_point, towards)
         else:
-            towards = [c - g for c, g in zip(light.vector, ground_point, strict=True)]
-            inv = 1.0 / ops.sqrt(_dot(towards, towards))
-            towards = [c * inv for c in towards]
-        blocked, _ = _sphere_hit(ground_point, towards)
+            offset = [c - g for c, g in zip(light.vector, ground_point, strict=True)]
+            distance = ops.sqrt(_dot(offset, offset))
+            towards = [c / distance for c in offset]
+            crossing, t_block = hit_test(ground_point, towards)
+            blocked = crossing * (t_block < distance)  # between the ground and the light
         cos_theta = ops.maximum(towards[1], 0.0)
         intensity = light.intensity / light.K
         colour = ops.as_field(light.color)
         ground = ground + (1.0 - blocked) * cos_theta * (ground_albedo * intensity) * colour
-    fade = ops.clamp(2.0 - t_ground * (2.0 / (_GROUND_EXTENT + 3.0)), 0.0, 1.0)
     backdrop = ops.mix(sky, ground, on_ground * fade)
-    return ops.select(hit, sphere, backdrop)
+    return ops.select(hit, lit_object, backdrop)
 
 
 def preview(
@@ -215,9 +322,11 @@ def preview(
     subject : Material or Field
         A material (its base colour, normal map, roughness, metallic and AO are used) or a
         colour field (taken as the base colour of a flat, half-rough material).
-    shape : {"sphere", "plane"}
-        A unit sphere resting on a grey ground plane that its shadows fall on, or the
-        material tiled over the ground (``scale`` scene units per tile).
+    shape : {"sphere", "cube", "cylinder", "plane"}
+        A unit sphere, a cube of side 2 (turned 35 degrees about the vertical, each face
+        mapped planarly) or a capped cylinder of radius 1 and height 2 (the side mapped
+        cylindrically, the caps planarly) resting on a grey ground plane that its shadows
+        fall on; or the material tiled over the ground (``scale`` scene units per tile).
     size : int
         Pixels per side, in [1, 8192].
     lights : sequence of Light, optional
