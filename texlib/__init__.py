@@ -98,7 +98,7 @@ from .image import (
     sharpen,
     sobel,
 )
-from .light import shade
+from .light import shade, shade_mesh
 from .preview import preview
 from .raster import fill_polygon, fill_triangles, seed_fill
 from .surface import ambient_occlusion, curvature, normal_map
@@ -182,6 +182,7 @@ __all__ = [
     "seed_fill",
     "select",
     "shade",
+    "shade_mesh",
     "sharpen",
     "show_source",
     "sin",

@@ -22,6 +22,13 @@
 
 #include "raster/common.cl"
 
+// With TL_DEPTH_TEST, val.w is each vertex's depth, interpolated like the values, and a pixel
+// is painted only where it is nearer than the depth buffer holds (which it then updates): a
+// z-buffer. A band's rows belong to one work-item, so the test and the write need no atomics.
+#ifndef TL_DEPTH_TEST
+#define TL_DEPTH_TEST 0
+#endif
+
 // ---- kernels ------------------------------------------------------------------------------
 
 // One work-item per band of rows (arguments as in raster/scanline.cl): paints the active
@@ -35,7 +42,11 @@ __kernel void triangle_gouraud_spans(__global float* canvas, int rows, int cols,
                                      __global const int* init_ids, __global const int* act_off,
                                      __global int* act, __global int* key,
                                      __global const rreal* vxy, __global const int* tri,
-                                     __global const int* tid, __global const rreal4* val)
+                                     __global const int* tid, __global const rreal4* val
+#if TL_DEPTH_TEST
+                                     , __global float* depth
+#endif
+                                     )
 {
     int b = get_global_id(0);
     if (b >= nbands) return;
@@ -90,6 +101,12 @@ __kernel void triangle_gouraud_spans(__global float* canvas, int rows, int cols,
             for (int c = kl; c < kr; ++c) {
                 rreal v = ((rreal)c + (rreal)0.5 - xl) / span;
                 rreal4 iv = ((rreal)1 - v) * il + v * ir;
+#if TL_DEPTH_TEST
+                __global float* dz = depth + (size_t)r * (size_t)cols + (size_t)c;
+                const float z = (float)iv.w;
+                if (!(z < *dz)) continue;  // farther, or as far: the one painted first stays
+                *dz = z;
+#endif
                 __global float* px = row + (size_t)c * (size_t)ch;
                 px[0] = (float)iv.x;
                 if (ch > 1) px[1] = (float)iv.y;

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
+from typing import Any
+
 import numpy as np
 
 from .._runtime.buffers import OutputBuffer, copied_buffer, new_output
@@ -30,6 +33,8 @@ def fill_triangles(
     values: np.typing.ArrayLike,
     *,
     out: np.ndarray | None = None,
+    depth: np.typing.ArrayLike | None = None,
+    zbuffer: np.ndarray | None = None,
     ctx: ContextArg = None,
 ) -> np.ndarray:
     """Fill triangles with per-vertex values, interpolated by Gouraud's scheme.
@@ -48,6 +53,14 @@ def fill_triangles(
     out : numpy.ndarray of float32, optional
         Canvas to draw onto, of the result's shape; the pixels the triangles own are
         overwritten, the others kept. Updated in place and returned. Default: zeros.
+    depth : array_like, shape (V,), optional
+        Each vertex's depth (finite; smaller is nearer), interpolated like the values: a
+        pixel is painted only where the triangle is nearer than ``zbuffer`` holds there (a
+        z-buffer; at equal depth the triangle painted first stays), so overlapping
+        triangles resolve by depth, not by index. Needs values of 1 to 3 channels.
+    zbuffer : numpy.ndarray of float32, shape (rows, cols), optional
+        The depth buffer, read and updated in place (with ``depth``); default a fresh one
+        of +inf.
     ctx : pyopencl.Context or pyopencl.CommandQueue, optional
         Device to run on; default texlib's default device.
 
@@ -121,6 +134,28 @@ def fill_triangles(
         raise InvalidArgumentError("values must be finite (no NaN or inf)")
     result_shape = (rows, cols) if vals.ndim == 1 else (rows, cols, channels)
     out = check_out(out, result_shape)
+    z = None
+    if depth is not None:
+        z = as_real_array("depth", depth)
+        if z.shape != (len(xy),) or not np.isfinite(z).all():
+            raise InvalidArgumentError(
+                f"depth must be {len(xy)} finite numbers, one per vertex, got shape {z.shape}"
+            )
+        if channels > 3:
+            raise InvalidArgumentError("with depth, values may have 1 to 3 channels")
+        if zbuffer is None:
+            zbuffer = np.full((rows, cols), np.inf, np.float32)
+        elif (
+            not isinstance(zbuffer, np.ndarray)
+            or zbuffer.dtype != np.float32
+            or zbuffer.shape != (rows, cols)
+            or not zbuffer.flags.c_contiguous
+        ):
+            raise InvalidArgumentError(
+                f"zbuffer must be a C-contiguous float32 array of shape {(rows, cols)}"
+            )
+    elif zbuffer is not None:
+        raise InvalidArgumentError("zbuffer needs depth= (the vertices' depths)")
     rt = runtime(ctx)
     if out is None:
         canvas = new_output(rt, "triangle canvas", result_shape, np.float32, zeroed=True)
@@ -132,7 +167,9 @@ def fill_triangles(
     tx = xy[:, 0][tri]
     keep = np.flatnonzero((r1 > r0) & (tx.min(axis=1) < cols) & (tx.max(axis=1) > 0))
     if keep.size:
-        _paint_triangles(rt, canvas, xy, tri[keep], keep, r0[keep], r1[keep], vals, channels)
+        _paint_triangles(
+            rt, canvas, xy, tri[keep], keep, r0[keep], r1[keep], vals, channels, z, zbuffer
+        )
     if out is None:
         return canvas
     if canvas is not out:
@@ -150,6 +187,8 @@ def _paint_triangles(
     r1: np.ndarray,
     vals: np.ndarray,
     channels: int,
+    depth: np.ndarray | None = None,
+    zbuffer: np.ndarray | None = None,
 ) -> None:
     facts = rt.facts
     rdt = real_dtype(facts)
@@ -157,11 +196,21 @@ def _paint_triangles(
     plan = Plan(rt.context, r0, r1, rows)
     if plan.nbands == 0:
         return
-    gouraud = kernel(rt, "triangles.cl", "triangle_gouraud_spans")
+    tested = depth is not None and zbuffer is not None
+    gouraud = kernel(rt, "triangles.cl", "triangle_gouraud_spans", TL_DEPTH_TEST=int(tested))
     val4 = np.zeros((len(xy), 4), rdt)
     val4[:, :channels] = vals.reshape(len(xy), channels)
+    extra: dict[str, Any] = {}  # the depth buffer, for the z-buffered variant
+    if tested:
+        val4[:, 3] = depth
     cache = rt.cache
-    with cache.scratch_lock, OutputBuffer(rt, canvas, keep_contents=True) as cv:
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(cache.scratch_lock)
+        cv = stack.enter_context(OutputBuffer(rt, canvas, keep_contents=True))
+        if tested:
+            assert zbuffer is not None
+            zb = stack.enter_context(OutputBuffer(rt, zbuffer, keep_contents=True))
+            extra["depth"] = zb.buffer
         gouraud.launch(
             rt.queue,
             (plan.nbands,),
@@ -176,4 +225,5 @@ def _paint_triangles(
             tid=copied_buffer(rt.context, index[plan.order].astype(np.int32)),
             val=copied_buffer(rt.context, val4),
             **plan.args(rows),
+            **extra,
         )
