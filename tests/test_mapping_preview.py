@@ -235,3 +235,27 @@ def test_preview_refuses_bad_arguments():
         tl.preview(np.zeros((4, 4)))
     with pytest.raises(ValueError, match="size"):
         tl.preview(tl.materials.clouds(), size=0)
+
+
+def test_an_orthographic_sphere_covers_a_disc_of_its_radius():
+    size = 64
+    lights = [tl.light.directional((0, 0, 1), intensity=1.0)]
+    img = tl.preview(
+        tl.stack(0.9, 0.1, 0.1), size=size, lights=lights, background=(0, 0, 1),
+        camera="orthographic",
+    )  # fmt: skip
+    forward = np.subtract(_TARGET, _EYE)
+    forward /= np.linalg.norm(forward)
+    right = np.cross(forward, (0.0, 1.0, 0.0))
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    width = math.tan(_FOV / 2) * math.dist(_EYE, _TARGET)
+    c = (np.arange(size) + 0.5) / size
+    sx, sy = np.meshgrid(2 * c - 1, 1 - 2 * c)
+    origins = np.asarray(_EYE) + width * (sx[..., None] * right + sy[..., None] * up)
+    along = -(origins @ forward)
+    distance = np.linalg.norm(origins + along[..., None] * forward, axis=-1)
+    red = img[..., 0] > img[..., 2]
+    assert red[distance < 0.97].all() and not red[(distance > 1.03) & (sy > 0.2)].any()
+    with pytest.raises(ValueError, match="camera"):
+        tl.preview(tl.stack(0.5, 0.5, 0.5), size=8, camera="fisheye")

@@ -33,7 +33,7 @@ from .light.sources import Light, directional
 from .mapping import cylindrical, planar, spherical
 from .surface.material import Material, material
 
-__all__ = ["SHAPES", "preview", "preview_field"]
+__all__ = ["CAMERAS", "SHAPES", "preview", "preview_field"]
 
 SHAPES = ("sphere", "cube", "cylinder", "plane")
 _EYE = (0.0, 1.2, 4.4)
@@ -64,16 +64,31 @@ def _unit(v: Sequence[float]) -> tuple[float, float, float]:
 _ZOOM = {"sphere": 1.0, "plane": 1.0, "cube": 1.3, "cylinder": 1.2}
 
 
-def _camera_ray(zoom: float = 1.0) -> tuple[tuple[float, float, float], list[Field]]:
-    """The eye and each pixel's ray direction (perspective, over the unit square)."""
+CAMERAS = ("perspective", "orthographic")
+
+
+def _camera_ray(
+    zoom: float = 1.0, camera: str = "perspective"
+) -> tuple[list[Field | float], list[Field | float]]:
+    """Each pixel's ray origin and direction over the unit square: from the eye through the
+    pixel (perspective), or parallel to the view axis from the pixel's place on a plane
+    through the eye (orthographic, as wide at the target as the perspective view)."""
     x, y = ops.coords()
     sx, sy = 2.0 * x - 1.0, 1.0 - 2.0 * y
     forward = _unit([t - e for t, e in zip(_TARGET, _EYE, strict=True)])
     right = _unit(_cross(forward, (0.0, 1.0, 0.0)))
     up = _cross(right, forward)
     k = math.tan(_FOV / 2) * zoom
-    direction = [f + k * (sx * r + sy * u) for f, r, u in zip(forward, right, up, strict=True)]
-    return _EYE, direction
+    if camera == "orthographic":
+        width = k * math.dist(_EYE, _TARGET)
+        origin: list[Field | float] = [
+            e + width * (sx * r + sy * u) for e, r, u in zip(_EYE, right, up, strict=True)
+        ]
+        return origin, list(forward)
+    direction: list[Field | float] = [
+        f + k * (sx * r + sy * u) for f, r, u in zip(forward, right, up, strict=True)
+    ]
+    return list(_EYE), direction
 
 
 def _dot(a: Sequence[Field | float], b: Sequence[Field | float]) -> Field:
@@ -112,7 +127,7 @@ def _surface(
     t: Sequence[float | Field],
     lights: Sequence[Light],
     position: Sequence[Field | float],
-    view: Sequence[Field],
+    view: Sequence[Field | float],
 ) -> Field:
     """The material at ``(u, v)`` on a surface with normal ``n`` and tangent ``t``, lit."""
     together = Stack([mat.base_color, mat.normal, mat.roughness, mat.metallic, mat.ao])
@@ -256,13 +271,15 @@ def preview_field(
     lights: Sequence[Light] | None = None,
     background: object = (0.02, 0.022, 0.026),
     scale: float = 2.0,
+    camera: str = "perspective",
 ) -> Field:
     """The preview as a field over the unit square (3 channels, linear RGB): what
     :func:`preview` renders."""
     check_choice("shape", shape, SHAPES)
     mat = _maps(subject)
     lights = _default_lights() if lights is None else list(lights)
-    eye, d = _camera_ray(_ZOOM[shape])
+    check_choice("camera", camera, CAMERAS)
+    eye, d = _camera_ray(_ZOOM[shape], camera)
     inverse = 1.0 / ops.sqrt(_dot(d, d))
     d = [c * inverse for c in d]
     view = [-c for c in d]
@@ -313,6 +330,7 @@ def preview(
     lights: Sequence[Light] | None = None,
     background: object = (0.02, 0.022, 0.026),
     scale: float = 2.0,
+    camera: str = "perspective",
     ctx: ContextArg = None,
 ) -> np.ndarray:
     """Render ``subject`` lit, as Material Maker and Substance preview materials.
@@ -333,6 +351,9 @@ def preview(
         Default: a warm key light above left and a cool fill (directional).
     background : colour
         Where rays meet nothing (linear RGB).
+    camera : {"perspective", "orthographic"}
+        Rays from the eye through each pixel, or parallel rays (as wide at the object as
+        the perspective view).
 
     Returns
     -------
@@ -348,6 +369,7 @@ def preview(
     ((64, 64, 3), 'float32')
     """
     size = check_int("size", size, low=1, high=8192)
-    return preview_field(subject, shape, lights=lights, background=background, scale=scale).render(
-        (size, size), ctx=ctx
+    field = preview_field(
+        subject, shape, lights=lights, background=background, scale=scale, camera=camera
     )
+    return field.render((size, size), ctx=ctx)
