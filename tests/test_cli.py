@@ -218,3 +218,14 @@ def test_a_field_panel_and_a_material_panel_render():
     assert len(kernels_of(material)) == 2  # its maps and its lit preview
     panel = render_panel(material, (16, 16))
     assert panel.shape == (16, 48, 3) and panel.min() >= 0 and panel.max() <= 1
+
+
+def test_render_writes_a_material_panel(tmp_path):
+    from texlib.gallery import gallery_dir
+
+    out = tmp_path / "wood.png"
+    script = gallery_dir() / "20_material_wood.py"
+    assert cli.main(["render", str(script), "-o", str(out), "--size", "16x16", "-q"]) == 0
+    assert read_image(out).shape == (16, 48, 3)  # colour, normal map, lit sphere
+    tiled = ["render", str(script), "-o", str(tmp_path / "w.exr"), "--tiled", "-q"]
+    assert cli.main(tiled) == 1  # a material is no tiled field: refused with a message
