@@ -20,7 +20,6 @@ by a central difference of the node alone (``Field.derivative_step``).
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Sequence
 
 from ..errors import ArgumentTypeError, InvalidArgumentError
@@ -231,12 +230,7 @@ def resolve_footprints(root: Field) -> Field:
         inputs = tuple(new[id(child)] for child in node.inputs)
         if isinstance(node, Footprinted) and node.antialias:
             inputs = (*inputs[: node.dims], _stretch(inputs[: node.dims]))
-        if all(a is b for a, b in zip(inputs, node.inputs, strict=True)):
-            new[id(node)] = node
-            continue
-        twin = copy.copy(node)
-        twin.inputs = inputs
-        new[id(node)] = twin
+        new[id(node)] = node.with_inputs(inputs)
     return new[id(root)]
 
 
@@ -253,12 +247,7 @@ def share_jets(root: Field) -> Field:
     new: dict[int, Field] = {}
 
     def rebuilt(node: Field) -> Field:
-        inputs = tuple(new[id(child)] for child in node.inputs)
-        if all(a is b for a, b in zip(inputs, node.inputs, strict=True)):
-            return node
-        twin = copy.copy(node)
-        twin.inputs = inputs
-        return twin
+        return node.with_inputs([new[id(child)] for child in node.inputs])
 
     for node in order:
         if id(node) in new:  # a jet, rebuilt with its source
@@ -284,11 +273,9 @@ def numeric(node: Field, d: Sequence[Derivative], step: float) -> Derivative:
             continue
         shifted = []
         for sign in (1.0, -1.0):
-            twin = copy.copy(node)
             inputs = list(node.inputs)
             inputs[i] = inputs[i] + sign * step
-            twin.inputs = tuple(inputs)
-            shifted.append(twin)
+            shifted.append(node.with_inputs(inputs))
         partials.append((shifted[0] - shifted[1]) * (0.5 / step))
         used.append(di)
     return chain(partials, used)

@@ -32,6 +32,7 @@ Every node derives from :class:`Field` and declares, instead of being probed:
 
 from __future__ import annotations
 
+import copy
 import enum
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -150,9 +151,19 @@ class Field:
 
         return numeric(self, d, self.derivative_step)
 
-    def interval(
-        self, inputs: Sequence[Sequence[tuple[float, float]]]
-    ) -> list[tuple[float, float]]:
+    def with_inputs(self, inputs: Sequence[Field]) -> Field:
+        """This node reading ``inputs`` instead of its own: itself when they are the same
+        nodes, else a shallow copy (graph rewrites keep unchanged subgraphs shared)."""
+        inputs = tuple(inputs)
+        if len(inputs) == len(self.inputs) and all(
+            a is b for a, b in zip(inputs, self.inputs, strict=True)
+        ):
+            return self
+        twin = copy.copy(self)
+        twin.inputs = inputs
+        return twin
+
+    def interval(self, inputs: Sequence[Sequence[Interval]]) -> list[Interval]:
         """The ``(low, high)`` of each channel, given the inputs' (interval arithmetic:
         :mod:`texlib.graph.bounds`); the default proves nothing (infinite bounds)."""
         return [(-float("inf"), float("inf"))] * self.channels

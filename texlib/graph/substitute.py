@@ -8,8 +8,6 @@ subgraphs stay shared (and are computed once).
 
 from __future__ import annotations
 
-import copy
-
 from .field import Field
 from .ops import Coord, as_field
 
@@ -33,12 +31,7 @@ def at_coordinates(field: Field, x: object, y: object) -> Field:
         done = memo.get(id(node))
         if done is not None:
             return done
-        inputs = tuple(visit(child) for child in node.inputs)
-        if all(new is old for new, old in zip(inputs, node.inputs, strict=True)):
-            result = node
-        else:
-            result = copy.copy(node)
-            result.inputs = inputs
+        result = node.with_inputs([visit(child) for child in node.inputs])
         memo[id(node)] = result
         return result
 
