@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from ._runtime.validate import check_real
+from ._runtime.validate import check_real, check_vector
 from .errors import ArgumentTypeError, InvalidArgumentError
 from .graph import ops
 from .graph.field import Field
@@ -41,13 +41,6 @@ def _position(value: object, name: str = "position") -> list[Field]:
     return list(ops.split(field))
 
 
-def _triple(name: str, value: object) -> tuple[float, float, float]:
-    if isinstance(value, str) or not isinstance(value, Sequence) or len(value) != 3:
-        raise ArgumentTypeError(f"{name} must be three numbers, got {value!r}")
-    a, b, c = (check_real(f"{name}[{i}]", v) for i, v in enumerate(value))
-    return a, b, c
-
-
 def planar(
     position: object,
     *,
@@ -60,9 +53,9 @@ def planar(
     / size`` and likewise ``v`` (``size``: scene units per texture tile, > 0)."""
     p = _position(position)
     u_vec, v_vec, o = (
-        _triple("u_axis", u_axis),
-        _triple("v_axis", v_axis),
-        _triple("origin", origin),
+        check_vector("u_axis", u_axis),
+        check_vector("v_axis", v_axis),
+        check_vector("origin", origin),
     )
     size = check_real("size", size, low=0, low_open=True)
     rel = [c - oc for c, oc in zip(p, o, strict=True)]
@@ -77,7 +70,7 @@ def cylindrical(
     """Around the y axis through ``centre``: ``u`` once around (from the back, through the
     front at 1/2), ``v = (top - y) / height``."""
     x, y, z = _position(position)
-    cx, _, cz = _triple("centre", centre)
+    cx, _, cz = check_vector("centre", centre)
     height = check_real("height", height, low=0, low_open=True)
     top = check_real("top", top)
     u = 0.5 + ops.atan2(x - cx, z - cz) * (1.0 / (2.0 * math.pi))
@@ -89,7 +82,7 @@ def spherical(position: object, *, centre: Sequence[float] = (0.0, 0.0, 0.0)) ->
     """By longitude and latitude about ``centre``: ``u = 1/2 + atan2(d_x, d_z) / 2 pi``,
     ``v = 1/2 - asin(d_y) / pi``."""
     p = _position(position)
-    c = _triple("centre", centre)
+    c = check_vector("centre", centre)
     d = [a - b for a, b in zip(p, c, strict=True)]
     inverse = 1.0 / ops.sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
     dy = ops.clamp(d[1] * inverse, -1.0, 1.0)

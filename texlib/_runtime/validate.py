@@ -15,7 +15,7 @@ from ..errors import ArgumentTypeError, InvalidArgumentError
 if TYPE_CHECKING:
     import dask.array
 
-__all__ = ["check_choice", "check_int", "check_real", "check_shape"]
+__all__ = ["check_choice", "check_int", "check_real", "check_shape", "check_vector"]
 
 _T = TypeVar("_T")
 
@@ -99,6 +99,16 @@ def check_items(name: str, value: object, count: int, form: str) -> tuple[object
     if len(items) != count:
         raise ArgumentTypeError(f"{name} must be {form}, got {value!r}")
     return items
+
+
+def check_vector(name: str, value: object) -> tuple[float, float, float]:
+    """``value`` as three finite floats ``(x, y, z)`` (any sequence or array of three real
+    numbers), else an error naming ``name`` and the offending component."""
+    if isinstance(value, str):
+        raise ArgumentTypeError(f"{name} must be three numbers (x, y, z), got {value!r}")
+    items = check_items(name, value, 3, "three numbers (x, y, z)")
+    x, y, z = (check_real(f"{name}[{i}]", v) for i, v in enumerate(items))
+    return x, y, z
 
 
 def check_shape(name: str, shape: object, *, max_side: int = 1 << 16) -> tuple[int, int]:

@@ -7,10 +7,8 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-import numpy as np
-
-from .._runtime.validate import check_real
-from ..errors import ArgumentTypeError, InvalidArgumentError
+from .._runtime.validate import check_real, check_vector
+from ..errors import InvalidArgumentError
 
 __all__ = ["Light", "directional", "point"]
 
@@ -26,20 +24,11 @@ class Light:
     K: float = 0.0  #: attenuation constant of point lights (> 0)
 
 
-def _vector(name: str, value: object) -> tuple[float, float, float]:
-    if isinstance(value, np.ndarray):
-        value = value.tolist()
-    if isinstance(value, str) or not isinstance(value, Sequence) or len(value) != 3:
-        raise ArgumentTypeError(f"{name} must be three numbers (x, y, z), got {value!r}")
-    x, y, z = (check_real(f"{name}[{i}]", v) for i, v in enumerate(value))
-    return x, y, z
-
-
 def _color(value: object) -> tuple[float, float, float]:
     if isinstance(value, (int, float)) and not isinstance(value, bool):
         c = check_real("color", value, low=0)
         return c, c, c
-    r, g, b = _vector("color", value)
+    r, g, b = check_vector("color", value)
     if min(r, g, b) < 0:
         raise InvalidArgumentError(f"color must be non-negative, got {value!r}")
     return r, g, b
@@ -53,7 +42,7 @@ def directional(
     """A light at infinity: ``direction`` points from the scene towards it (the notes' L;
     x right, y up, z towards the viewer), normalised here; no attenuation (``d = 0``,
     ``K = 1``)."""
-    x, y, z = _vector("direction", direction)
+    x, y, z = check_vector("direction", direction)
     length = math.sqrt(x * x + y * y + z * z)
     if length == 0:
         raise InvalidArgumentError("direction must not be the zero vector")
@@ -71,4 +60,4 @@ def point(
     by ``1 / (d + K)`` with ``d`` its distance to the lit point and ``K > 0``."""
     intensity = check_real("intensity", intensity, low=0)
     k = check_real("K", K, low=0, low_open=True)
-    return Light("point", _vector("position", position), intensity, _color(color), k)
+    return Light("point", check_vector("position", position), intensity, _color(color), k)
