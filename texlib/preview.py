@@ -28,7 +28,8 @@ from .graph import ops
 from .graph.field import Field
 from .graph.ops import Stack
 from .graph.substitute import at_coordinates
-from .light.shading import shade
+from .light.model import dot, incidence
+from .light.shading import FIELDS, shade
 from .light.sources import Light, directional
 from .mapping import cylindrical, planar, spherical
 from .surface.material import Material, material
@@ -92,7 +93,7 @@ def _camera_ray(
 
 
 def _dot(a: Sequence[Field | float], b: Sequence[Field | float]) -> Field:
-    return ops.as_field(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
+    return ops.as_field(dot(a, b))
 
 
 def _sphere_hit(origin: Sequence[Field | float], d: Sequence[Field | float]) -> tuple[Field, Field]:
@@ -305,19 +306,13 @@ def preview_field(
     ground_albedo = 0.35
     ground = 0.2 * ground_albedo * (1 + 0 * sky)
     for light in lights:
-        if light.kind == "directional":
-            towards = [ops.as_field(c) for c in light.vector]
-            blocked, _ = hit_test(ground_point, towards)
-        else:
-            offset = [c - g for c, g in zip(light.vector, ground_point, strict=True)]
-            distance = ops.sqrt(_dot(offset, offset))
-            towards = [c / distance for c in offset]
-            crossing, t_block = hit_test(ground_point, towards)
-            blocked = crossing * (t_block < distance)  # between the ground and the light
+        towards, attenuation, distance = incidence(FIELDS, light, ground_point)
+        crossing, t_block = hit_test(ground_point, towards)
+        # a point light is shadowed only by what lies between the ground and the light
+        blocked = crossing if distance is None else crossing * (t_block < distance)
         cos_theta = ops.maximum(towards[1], 0.0)
-        intensity = light.intensity / light.K
         colour = ops.as_field(light.color)
-        ground = ground + (1.0 - blocked) * cos_theta * (ground_albedo * intensity) * colour
+        ground = ground + (1.0 - blocked) * cos_theta * (ground_albedo * attenuation) * colour
     backdrop = ops.mix(sky, ground, on_ground * fade)
     return ops.select(hit, lit_object, backdrop)
 

@@ -26,7 +26,7 @@ from .._runtime.context import ContextArg
 from .._runtime.validate import check_choice, check_real, check_shape
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..raster.triangles import fill_triangles
-from .model import MODELS, intensity
+from .model import MODELS, incidence, intensity
 from .shading import NUMBERS
 from .sources import Light
 
@@ -70,15 +70,9 @@ def light_at(
     n = [normals[:, k] for k in range(3)]
     view = [np.zeros(len(normals)), np.zeros(len(normals)), np.ones(len(normals))]
     total = np.broadcast_to(ambient * diffuse, normals.shape).astype(np.float64)
+    p = [positions[:, k] for k in range(3)]
     for light in lights:
-        if light.kind == "directional":
-            towards = [np.full(len(normals), c) for c in light.vector]
-            attenuation = light.intensity / light.K
-        else:
-            offset = np.asarray(light.vector) - positions
-            distance = np.linalg.norm(offset, axis=-1)
-            towards = [offset[:, k] / distance for k in range(3)]
-            attenuation = light.intensity / (distance + light.K)
+        towards, attenuation, _ = incidence(NUMBERS, light, p)
         per = [
             intensity(
                 NUMBERS,

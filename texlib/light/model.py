@@ -17,7 +17,10 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["MODELS", "Algebra", "dot", "intensity", "normalize"]
+from ..errors import InvalidArgumentError
+from .sources import Light
+
+__all__ = ["MODELS", "Algebra", "dot", "incidence", "intensity", "normalize"]
 
 MODELS = ("phong", "blinn")
 
@@ -44,6 +47,19 @@ def normalize(alg: Algebra, v: Vector) -> list[Any]:
     """``v / |v|``."""
     inverse = 1.0 / alg.sqrt(dot(v, v))
     return [c * inverse for c in v]
+
+
+def incidence(alg: Algebra, light: Light, position: Vector | None) -> tuple[list[Any], Any, Any]:
+    """Where ``light`` comes from at ``position``: the unit vector towards it, its
+    attenuated intensity ``Ip / (d + K)`` and the distance ``d`` (None for a directional
+    light, whose ``d`` is 0 and which needs no position)."""
+    if light.kind == "directional":
+        return list(light.vector), light.intensity / light.K, None
+    if position is None:
+        raise InvalidArgumentError("a point light needs the lit surface's position")
+    offset = [c - q for c, q in zip(light.vector, position, strict=True)]
+    distance = alg.sqrt(dot(offset, offset))
+    return [c / distance for c in offset], light.intensity / (distance + light.K), distance
 
 
 def intensity(

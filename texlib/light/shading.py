@@ -11,7 +11,7 @@ from .._runtime.validate import check_choice, check_real
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph import ops
 from ..graph.field import Field
-from .model import MODELS, Algebra, intensity, normalize
+from .model import MODELS, Algebra, incidence, intensity, normalize
 from .sources import Light
 
 __all__ = ["FIELDS", "NUMBERS", "shade", "shade_point"]
@@ -121,18 +121,9 @@ def shade(
     )
     total: Field = _colour_field("ambient", ambient) * pr
     for j, light in enumerate(lights):
-        if light.kind == "directional":
-            to_light: list[Field] = [ops.as_field(c) for c in light.vector]
-            attenuation: Field | float = light.intensity / light.K
-        else:
-            if p is None:
-                raise InvalidArgumentError(f"lights[{j}] is a point light: shade needs position=")
-            offset = [c - q for c, q in zip(light.vector, p, strict=True)]
-            distance = ops.sqrt(
-                offset[0] * offset[0] + offset[1] * offset[1] + offset[2] * offset[2]
-            )
-            to_light = [c / distance for c in offset]
-            attenuation = light.intensity / (distance + light.K)
+        if light.kind == "point" and p is None:
+            raise InvalidArgumentError(f"lights[{j}] is a point light: shade needs position=")
+        to_light, attenuation, _ = incidence(FIELDS, light, p)
         bracket = intensity(
             FIELDS,
             n,
