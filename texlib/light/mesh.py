@@ -25,7 +25,7 @@ import numpy as np
 from .._runtime.context import ContextArg
 from .._runtime.validate import check_choice, check_real, check_shape
 from ..errors import ArgumentTypeError, InvalidArgumentError
-from ..raster.triangles import fill_triangles
+from ..raster.triangles import check_triangles, fill_triangles
 from .model import MODELS, incidence, intensity
 from .shading import NUMBERS
 from .sources import Light
@@ -147,11 +147,7 @@ def shade_mesh(
     v = np.asarray(vertices, dtype=np.float64)
     if v.ndim != 2 or v.shape[1] != 3 or not np.isfinite(v).all():
         raise InvalidArgumentError(f"vertices must be a finite (V, 3) array, got shape {v.shape}")
-    t = np.asarray(triangles)
-    if t.ndim != 2 or t.shape[1] != 3 or t.dtype.kind not in "iu":
-        raise InvalidArgumentError("triangles must be a (T, 3) array of vertex indices")
-    if t.size and (t.min() < 0 or t.max() >= len(v)):
-        raise InvalidArgumentError(f"triangles must hold indices in [0, {len(v) - 1}]")
+    t = check_triangles(triangles, len(v))
     pd = np.broadcast_to(np.asarray(diffuse, dtype=np.float64), (3,))
     n = vertex_normals(v, t) if normals is None else _unit_rows(np.asarray(normals, float))
     if n.shape != v.shape:

@@ -22,7 +22,7 @@ from ._shared import (
     sample_rows,
 )
 
-__all__ = ["fill_triangles"]
+__all__ = ["check_triangles", "fill_triangles"]
 
 
 @opencl_operation("fill_triangles")
@@ -106,22 +106,7 @@ def fill_triangles(
         )
     if not np.isfinite(xy).all():
         raise InvalidArgumentError("vertices must be finite (no NaN or inf)")
-    tri = np.asarray(triangles)
-    if tri.size == 0:
-        tri = tri.reshape(0, 3)
-    if tri.dtype == object or tri.dtype.kind not in "iu":
-        raise ArgumentTypeError(
-            f"triangles must hold integer vertex indices, got dtype {tri.dtype}"
-        )
-    if tri.ndim != 2 or tri.shape[1] != 3:
-        raise InvalidArgumentError(
-            f"triangles must be a (T, 3) array of vertex indices, got shape {tri.shape}"
-        )
-    if tri.size and (tri.min() < 0 or tri.max() >= len(xy)):
-        raise InvalidArgumentError(
-            f"triangles must hold vertex indices in [0, {len(xy) - 1}], got "
-            f"[{tri.min()}, {tri.max()}]"
-        )
+    tri = check_triangles(triangles, len(xy))
     vals = as_real_array("values", values)
     if vals.ndim not in (1, 2) or vals.shape[0] != len(xy):
         raise InvalidArgumentError(
@@ -175,6 +160,28 @@ def fill_triangles(
     if canvas is not out:
         out[...] = canvas
     return out
+
+
+def check_triangles(triangles: np.typing.ArrayLike, n_vertices: int) -> np.ndarray:
+    """``triangles`` as a (T, 3) integer array of indices in ``[0, n_vertices)``, else a
+    TypeError or ValueError naming ``triangles``."""
+    tri = np.asarray(triangles)
+    if tri.size == 0:
+        tri = tri.reshape(0, 3)
+    if tri.dtype == object or tri.dtype.kind not in "iu":
+        raise ArgumentTypeError(
+            f"triangles must hold integer vertex indices, got dtype {tri.dtype}"
+        )
+    if tri.ndim != 2 or tri.shape[1] != 3:
+        raise InvalidArgumentError(
+            f"triangles must be a (T, 3) array of vertex indices, got shape {tri.shape}"
+        )
+    if tri.size and (tri.min() < 0 or tri.max() >= n_vertices):
+        raise InvalidArgumentError(
+            f"triangles must hold vertex indices in [0, {n_vertices - 1}], got "
+            f"[{tri.min()}, {tri.max()}]"
+        )
+    return tri
 
 
 def _paint_triangles(
