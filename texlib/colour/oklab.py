@@ -10,6 +10,7 @@ Constant colours convert in Python (:func:`oklab_of`), fields in the kernel.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 from ..graph import ops
 from ..graph.field import Field
@@ -38,7 +39,8 @@ _M1_INVERSE = (
 )
 
 
-def _apply(matrix: Sequence[Sequence[float]], v: Sequence[Field]) -> list[Field]:
+def _apply(matrix: Sequence[Sequence[float]], v: Sequence[Any]) -> list[Any]:
+    """``matrix v`` for three fields or three numbers."""
     return [row[0] * v[0] + row[1] * v[1] + row[2] * v[2] for row in matrix]
 
 
@@ -62,7 +64,6 @@ def from_oklab(lab: Field) -> Field:
 
 def oklab_of(rgb: Sequence[float]) -> tuple[float, float, float]:
     """A constant linear sRGB colour in Oklab."""
-    lms = [sum(m * c for m, c in zip(row, rgb, strict=True)) for row in _M1]
-    cubes = [abs(c) ** (1 / 3) * (1 if c >= 0 else -1) for c in lms]
-    lightness, a, b = (sum(m * c for m, c in zip(row, cubes, strict=True)) for row in _M2)
+    cubes = [abs(c) ** (1 / 3) * (1 if c >= 0 else -1) for c in _apply(_M1, rgb)]
+    lightness, a, b = _apply(_M2, cubes)
     return lightness, a, b
