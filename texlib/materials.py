@@ -45,11 +45,10 @@ Stops = Sequence[tuple[float, str]]
 
 
 def linear_colour(hex_colour: str) -> tuple[float, float, float]:
-    """An sRGB ``"#rrggbb"`` as linear RGB (IEC 61966-2-1 decoding)."""
-    digits = hex_colour.lstrip("#")
-    if len(digits) != 6 or not all(c in "0123456789abcdefABCDEF" for c in digits):
+    """An sRGB ``"#rrggbb"`` (or ``"#rgb"``) as linear RGB (IEC 61966-2-1 decoding)."""
+    channels = ops.colour_channels(hex_colour) if isinstance(hex_colour, str) else None
+    if channels is None or len(channels) != 3:
         raise InvalidArgumentError(f"a colour must be '#rrggbb', got {hex_colour!r}")
-    channels = [int(digits[i : i + 2], 16) / 255.0 for i in (0, 2, 4)]
     r, g, b = (c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in channels)
     return r, g, b
 

@@ -38,6 +38,7 @@ __all__ = [
     "binary",
     "channel",
     "clamp",
+    "colour_channels",
     "coords",
     "cos",
     "exp",
@@ -70,7 +71,7 @@ def as_field(value: object, name: str = "value") -> Field:
         return value
     if _is_number(value):
         return Const(float(value))
-    channels = _colour(value, name)
+    channels = colour_channels(value, name)
     if channels is not None:
         return Stack([Const(c) for c in channels])
     raise ArgumentTypeError(
@@ -79,7 +80,7 @@ def as_field(value: object, name: str = "value") -> Field:
     )
 
 
-def _colour(value: object, name: str) -> tuple[float, ...] | None:
+def colour_channels(value: object, name: str = "colour") -> tuple[float, ...] | None:
     """The channels of a colour: ``"#rgb"``, ``"#rrggbb"`` or ``"#rrggbbaa"`` (each byte
     over 255, as written: no colour-space conversion), or a tuple or list of 2-4 numbers;
     None when ``value`` is neither."""
