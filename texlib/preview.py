@@ -29,6 +29,7 @@ from .graph.field import Field
 from .graph.ops import Stack
 from .graph.substitute import at_coordinates
 from .light.model import dot, incidence
+from .light.rays import sphere_terms
 from .light.shading import FIELDS, shade
 from .light.sources import Light, directional
 from .mapping import cylindrical, planar, spherical
@@ -99,13 +100,9 @@ def _dot(a: Sequence[Field | float], b: Sequence[Field | float]) -> Field:
 def _sphere_hit(origin: Sequence[Field | float], d: Sequence[Field | float]) -> tuple[Field, Field]:
     """``(hit, t)`` of the ray against the unit sphere at the origin (nearest root; ``hit`` a
     0/1 mask), by the discriminant from the ray's distance to the centre."""
-    a = _dot(d, d)
-    half_b = _dot(origin, d)
-    closest = [o - (half_b / a) * c for o, c in zip(origin, d, strict=True)]
-    disc = a * (1.0 - _dot(closest, closest))
+    a, half_b, disc, c = (ops.as_field(term) for term in sphere_terms(origin, d, 1.0))
     root = ops.sqrt(ops.maximum(disc, 0.0))
     q = -(half_b + ops.select(half_b < 0, -root, root))
-    c = _dot(origin, origin) - 1.0
     t = ops.minimum(q / a, c / ops.select(ops.abs(q) > 0, q, 1.0))
     return (disc >= 0) * (t > 0), t
 

@@ -14,13 +14,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
 from .._runtime.validate import check_real
 from ..errors import InvalidArgumentError
 
-__all__ = ["ray_sphere"]
+__all__ = ["ray_sphere", "sphere_terms"]
 
 
 def _point(name: str, value: object, dims: int | None) -> np.ndarray:
@@ -31,6 +32,28 @@ def _point(name: str, value: object, dims: int | None) -> np.ndarray:
     if not np.isfinite(p).all():
         raise InvalidArgumentError(f"{name} must be finite, got {value!r}")
     return p
+
+
+def _dot(a: Sequence[Any], b: Sequence[Any]) -> Any:
+    total = a[0] * b[0]
+    for x, y in zip(a[1:], b[1:], strict=True):
+        total = total + x * y
+    return total
+
+
+def sphere_terms(
+    offset: Sequence[Any], direction: Sequence[Any], radius: float
+) -> tuple[Any, Any, Any, Any]:
+    """``(k1, k2 / 2, disc, k3)`` of the ray ``c + offset + direction t`` against the sphere
+    of ``radius`` about ``c``, ``disc = (k2^2 - 4 k1 k3) / 4`` from the ray's distance to the
+    centre (no cancellation). Plain arithmetic, so the components may be numbers or fields
+    (the previews cast rays through the same formula)."""
+    k1 = _dot(direction, direction)
+    half_k2 = _dot(offset, direction)
+    closest = [f - (half_k2 / k1) * d for f, d in zip(offset, direction, strict=True)]
+    disc = k1 * (radius * radius - _dot(closest, closest))
+    k3 = _dot(offset, offset) - radius * radius
+    return k1, half_k2, disc, k3
 
 
 def ray_sphere(
@@ -52,19 +75,14 @@ def ray_sphere(
     b = _point("p1", p1, a.shape[0])
     c = _point("centre", centre, a.shape[0])
     r = check_real("radius", radius, low=0)
-    direction = b - a
-    k1 = float(direction @ direction)
-    if k1 == 0:
+    direction = (b - a).tolist()
+    if _dot(direction, direction) == 0:  # also a direction too small to square
         raise InvalidArgumentError("p0 and p1 must differ: the ray has no direction")
-    f = a - c
-    half_k2 = float(f @ direction)  # k2 / 2
-    closest = f - (half_k2 / k1) * direction  # from the centre to the ray's nearest point
-    disc = k1 * (r * r - float(closest @ closest))  # (k2^2 - 4 k1 k3) / 4, without cancelling
+    k1, half_k2, disc, k3 = sphere_terms((a - c).tolist(), direction, r)
     if disc < 0:
         return ()
     if disc == 0:
         return (-half_k2 / k1,)
     q = -(half_k2 + math.copysign(math.sqrt(disc), half_k2))
-    k3 = float(f @ f) - r * r
     roots = (q / k1, k3 / q) if q != 0 else (-math.sqrt(disc) / k1, math.sqrt(disc) / k1)
     return tuple(sorted(roots))
