@@ -57,14 +57,16 @@ class Material:
         """The maps as fields, keyed by :data:`MAPS`."""
         return {name: getattr(self, name) for name in MAPS}
 
-    def _varying(self) -> dict[str, Field]:
-        return {k: f for k, f in self.maps().items() if not _constant(f)}
+    def _split(self) -> tuple[dict[str, Field], dict[str, Field]]:
+        """The maps that vary over the texture, and the constant ones."""
+        maps = self.maps()
+        constant = {k: f for k, f in maps.items() if _constant(f)}
+        return {k: f for k, f in maps.items() if k not in constant}, constant
 
     def render_field(self) -> Field | None:
         """The one field :meth:`render` renders: the maps that vary, their channels side by
         side (None when every map is constant). For :func:`texlib.precompile`."""
-        varying = self._varying()
-        return Stack(list(varying.values())) if varying else None
+        return _side_by_side(self._split()[0])
 
     def render(
         self,
@@ -90,25 +92,17 @@ class Material:
             ``numpy.ascontiguousarray`` where a contiguous map is needed); maps that do
             not vary are read-only broadcasts of their value.
         """
-        fields = self.maps()
-        varying = self._varying()
+        varying, constant = self._split()
         out: dict[str, np.ndarray] = {}
-        together = self.render_field()
+        together = _side_by_side(varying)
         if together is not None:
             pixels = together.render(shape, region=region, ctx=ctx)
-            if pixels.ndim == 2:
-                pixels = pixels[..., None]
-            first = 0
-            for name, field in varying.items():
-                part = pixels[..., first : first + field.channels]
-                out[name] = part[..., 0] if field.channels == 1 else part
-                first += field.channels
-        rows, cols = shape
-        for name, field in fields.items():
-            if name not in out:  # constants: one sample, broadcast
-                value = field.sample([0.5], [0.5], ctx=ctx)[0]
-                full = (rows, cols, field.channels) if field.channels > 1 else (rows, cols)
-                out[name] = np.broadcast_to(value.astype(np.float32), full)
+            out.update(_channels_of(varying, pixels.reshape(*pixels.shape[:2], -1)))
+        values = _side_by_side(constant)
+        if values is not None:  # the constants: one sample of them all, broadcast
+            sampled = values.sample([0.5], [0.5], ctx=ctx).reshape(1, 1, -1)
+            full = np.broadcast_to(sampled, (*shape, sampled.shape[-1]))
+            out.update(_channels_of(constant, full))
         return {name: out[name] for name in MAPS}
 
     def save(
@@ -216,6 +210,22 @@ _CODES = {
 def _filename(preset: str, name: str, suffix: str) -> str:
     code = _CODES.get(preset, {}).get(suffix, suffix)
     return _NAMES[preset].format(name=name, suffix=suffix, code=code)
+
+
+def _side_by_side(maps: Mapping[str, Field]) -> Field | None:
+    """The maps' channels side by side in one field (None for no maps)."""
+    return Stack(list(maps.values())) if maps else None
+
+
+def _channels_of(maps: Mapping[str, Field], pixels: np.ndarray) -> dict[str, np.ndarray]:
+    """Each map's channels of ``(rows, cols, channels)`` pixels laid out as
+    :func:`_side_by_side` stacks them (views; 1-channel maps as ``(rows, cols)``)."""
+    out, first = {}, 0
+    for name, field in maps.items():
+        part = pixels[..., first : first + field.channels]
+        out[name] = part[..., 0] if field.channels == 1 else part
+        first += field.channels
+    return out
 
 
 def _constant(field: Field) -> bool:
