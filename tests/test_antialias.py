@@ -110,7 +110,14 @@ def test_antialias_needs_a_lattice_noise_base():
         tl.fbm(tl.perlin(), antialias="yes")
 
 
-@pytest.mark.parametrize("precision", ["float32", "fast", "float64"])
+@pytest.mark.parametrize(
+    "precision",
+    [
+        "float32",
+        pytest.param("fast", marks=pytest.mark.slow),
+        pytest.param("float64", marks=pytest.mark.slow),
+    ],
+)
 def test_band_limited_sums_build_in_every_precision(precision):
     base = tl.perlin(scale=24, seed=3)
     for make in (tl.fbm, tl.turbulence, tl.ridged):

@@ -145,7 +145,18 @@ def _compositions():
     }
 
 
-@pytest.mark.parametrize("name", sorted(_compositions()))
+# each composition is its own kernels to build: the colour, blend and function-heavy ones
+# run with the slow tests (CI runs both), the rest by default
+_SLOW_COMPOSITIONS = {"colour", "blend", "fbm-of-any", "exp-log-sqrt", "pow", "mix-smoothstep"}
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(n, marks=pytest.mark.slow) if n in _SLOW_COMPOSITIONS else n
+        for n in sorted(_compositions())
+    ],
+)
 def test_compositions_differentiate_by_their_calculus(name):
     f = _compositions()[name]
     dx, dy = f.gradient()

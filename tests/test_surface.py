@@ -32,7 +32,8 @@ def padded_height(h):
     return h.render((N, N), halo=1, precision="float64", dtype=np.float64)
 
 
-@pytest.mark.parametrize("convention", ["opengl", "directx"])
+# DirectX's green flip is also checked by test_directx_flips_only_green, by default
+@pytest.mark.parametrize("convention", ["opengl", pytest.param("directx", marks=pytest.mark.slow)])
 def test_sobel_normals_match_scipy_sobel(convention):
     h = height_field()
     p = 1.0 / N
