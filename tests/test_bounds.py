@@ -37,7 +37,17 @@ def _fields():
     }
 
 
-@pytest.mark.parametrize("name", sorted(_fields()))
+# a kernel per graph: these run by default, the other graphs with the slow tests
+_DEFAULT_FIELDS = {"perlin", "fbm", "ridged", "arithmetic", "powers", "functions", "colour"}
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        n if n in _DEFAULT_FIELDS else pytest.param(n, marks=pytest.mark.slow)
+        for n in sorted(_fields())
+    ],
+)
 def test_renders_stay_within_the_proven_bounds(name):
     f = _fields()[name]
     got = f.render((256, 256), region=(-3.0, 5.0, 2.0, 10.0)).reshape(-1, f.channels)

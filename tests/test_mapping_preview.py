@@ -184,6 +184,7 @@ def _reference_cylinder_hits(d, eye):
     return side | top
 
 
+@pytest.mark.slow  # two preview kernels to build; CI runs the slow tests too
 @pytest.mark.parametrize("shape", ["cube", "cylinder"])
 def test_cube_and_cylinder_cover_the_pixels_whose_rays_hit_them(shape):
     size = 64

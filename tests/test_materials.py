@@ -10,6 +10,13 @@ from numpy.testing import assert_allclose
 import texlib as tl
 
 SHAPE = (24, 32)
+# every material is a large kernel to build: three (bricks, turbulence, metal) run by
+# default, the others with the slow tests (CI runs both)
+_DEFAULT_MATERIALS = {"brick_wall", "marble", "rust"}
+LIBRARY_CASES = [
+    name if name in _DEFAULT_MATERIALS else pytest.param(name, marks=pytest.mark.slow)
+    for name in sorted(tl.materials.LIBRARY)
+]
 
 
 def srgb_encode(v):
@@ -122,7 +129,7 @@ def test_material_refuses_maps_of_the_wrong_shape():
         tl.material(base_color=x, height=x, roughness=object())
 
 
-@pytest.mark.parametrize("name", sorted(tl.materials.LIBRARY))
+@pytest.mark.parametrize("name", LIBRARY_CASES)
 def test_library_materials_are_valid_and_tileable(name):
     make = tl.materials.LIBRARY[name]
     mat = make(seed=5)
@@ -140,7 +147,7 @@ def test_library_materials_are_valid_and_tileable(name):
         assert_allclose(a[key], c[key], atol=2e-4, err_msg=f"{name}.{key} across y")
 
 
-@pytest.mark.parametrize("name", sorted(tl.materials.LIBRARY))
+@pytest.mark.parametrize("name", LIBRARY_CASES)
 def test_library_materials_depend_on_their_seed(name):
     make = tl.materials.LIBRARY[name]
     a = make(seed=1).render((16, 16))["base_color"]
