@@ -223,8 +223,8 @@ def test_a_field_panel_and_a_material_panel_render():
 def test_render_writes_a_material_panel(tmp_path):
     from texlib.gallery import gallery_dir
 
-    out = tmp_path / "wood.png"
-    script = gallery_dir() / "20_material_wood.py"
+    out = tmp_path / "marble.png"
+    script = gallery_dir() / "19_material_marble.py"  # the panel test's: its kernels shared
     assert cli.main(["render", str(script), "-o", str(out), "--size", "16x16", "-q"]) == 0
     assert read_image(out).shape == (16, 48, 3)  # colour, normal map, lit sphere
     tiled = ["render", str(script), "-o", str(tmp_path / "w.exr"), "--tiled", "-q"]

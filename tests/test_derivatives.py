@@ -92,19 +92,31 @@ def test_fractal_gradients_match_the_reference(kind, tileable):
         assert_allclose(got[smooth, axis], want[smooth], rtol=0, atol=bound)
 
 
-def test_a_jet_gives_the_value_the_node_gives_alone():
+def _jet_sources():
     x, y = tl.coords()
-    for h in (
-        tl.fbm(tl.perlin(scale=3, seed=1, tileable=True), octaves=8),
-        tl.ridged(tl.perlin(scale=3, seed=2), octaves=5),
-        tl.turbulence(tl.perlin(scale=3, seed=4, at=(x, y, 0.2)), octaves=4),
-        tl.perlin(scale=7),
-        tl.fbm(tl.value_noise(scale=3), octaves=3),
-    ):
-        dx, dy = h.gradient()
-        alone = h.render((33, 70))
-        together = tl.stack(h, dx, dy).render((33, 70))[..., 0]
-        assert np.array_equal(alone, together), h.describe()
+    return {
+        "fbm-tiled": tl.fbm(tl.perlin(scale=3, seed=1, tileable=True), octaves=8),
+        "ridged": tl.ridged(tl.perlin(scale=3, seed=2), octaves=5),
+        "turbulence-3d": tl.turbulence(tl.perlin(scale=3, seed=4, at=(x, y, 0.2)), octaves=4),
+        "perlin": tl.perlin(scale=7),
+        "fbm-value": tl.fbm(tl.value_noise(scale=3), octaves=3),
+    }
+
+
+# two kernels each: two cases by default, the rest with the slow tests (CI runs both)
+@pytest.mark.parametrize(
+    "name",
+    [
+        n if n in ("fbm-tiled", "ridged") else pytest.param(n, marks=pytest.mark.slow)
+        for n in sorted(_jet_sources())
+    ],
+)
+def test_a_jet_gives_the_value_the_node_gives_alone(name):
+    h = _jet_sources()[name]
+    dx, dy = h.gradient()
+    alone = h.render((33, 70))
+    together = tl.stack(h, dx, dy).render((33, 70))[..., 0]
+    assert np.array_equal(alone, together), h.describe()
 
 
 def _render64(field, region):
@@ -191,17 +203,24 @@ def test_fract_has_the_slope_of_its_argument():
     assert_allclose(tl.stack(dx, dy).render((4, 4)), np.broadcast_to([3.0, 0.5], (4, 4, 2)))
 
 
-def test_numeric_generators_are_within_their_stated_step_error():
+_NUMERIC = {
+    "value": lambda: tl.value_noise(scale=4, seed=2),
+    "value-bicubic": lambda: tl.value_noise(scale=4, seed=2, interp="bicubic"),
+    "voronoi-f1": lambda: tl.voronoi(scale=4, seed=2, output="f1"),
+}
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["value", pytest.param("value-bicubic", marks=pytest.mark.slow), "voronoi-f1"],
+)
+def test_numeric_generators_are_within_their_stated_step_error(name):
     # value noise and Voronoi distances: central differences of 2^-10 cells
-    for noise in (
-        tl.value_noise(scale=4, seed=2),
-        tl.value_noise(scale=4, seed=2, interp="bicubic"),
-        tl.voronoi(scale=4, seed=2, output="f1"),
-    ):
-        dx, dy = noise.gradient()
-        got = tl.stack(dx, dy).render((1, 1), region=(0.31, 0.62, 0.3101, 0.6201))[0, 0]
-        want = field_richardson(noise, 0.31005, 0.62005, h=1e-5)
-        assert_allclose(got, want, rtol=0, atol=2e-3 * max(1.0, np.abs(want).max()))
+    noise = _NUMERIC[name]()
+    dx, dy = noise.gradient()
+    got = tl.stack(dx, dy).render((1, 1), region=(0.31, 0.62, 0.3101, 0.6201))[0, 0]
+    want = field_richardson(noise, 0.31005, 0.62005, h=1e-5)
+    assert_allclose(got, want, rtol=0, atol=2e-3 * max(1.0, np.abs(want).max()))
 
 
 def test_images_differentiate_within_a_texel():

@@ -15,7 +15,7 @@ N = 48
 
 
 def height_field():
-    return tl.fbm(tl.perlin(scale=4, seed=3, tileable=True), octaves=3) * 0.5 + 0.5
+    return tl.fbm(tl.perlin(scale=4, seed=3, tileable=True), octaves=2) * 0.5 + 0.5
 
 
 def reference_normals(hx, hy, strength, convention="opengl"):
