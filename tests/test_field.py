@@ -421,10 +421,32 @@ def test_render_into_out():
     out = np.full((20, 30), np.nan, np.float32)
     assert field.render((20, 30), out=out) is out
     assert_array_equal(out, want)
-    view = np.zeros((20, 60), np.float32)[:, ::2]
-    for bad in (np.zeros((20, 31), np.float32), np.zeros((20, 30)), view, [[0.0] * 30] * 20):
+    every_other = np.zeros((20, 60), np.float32)[:, ::2]
+    transposed = np.zeros((30, 20), np.float32).T
+    for bad in (
+        np.zeros((20, 31), np.float32),
+        np.zeros((20, 30)),
+        every_other,
+        transposed,
+        [[0.0] * 30] * 20,
+    ):
         with pytest.raises(ValueError, match="out"):
             field.render((20, 30), out=bad)
+
+
+@pytest.mark.parametrize("channels", [1, 3])
+def test_render_into_a_rect_of_a_larger_image(channels):
+    # an atlas page: the rect gets the render's bits, every pixel around it is left alone
+    x, y = tl.coords()
+    field = tl.marble(seed=2) if channels == 1 else tl.stack(x, tl.marble(seed=2), y)
+    want = field.render((21, 37))
+    page = np.full((50, 61, channels)[: 2 + (channels > 1)], -5.0, np.float32)
+    rect = page[13:34, 9:46]
+    assert field.render((21, 37), out=rect) is rect
+    assert_array_equal(rect, want)
+    outside = np.ones(page.shape[:2], bool)
+    outside[13:34, 9:46] = False
+    assert (page[outside] == -5.0).all()
 
 
 def test_fast_mode_keeps_huge_coordinates_exact():

@@ -24,7 +24,8 @@
 // a block is one cell. Build times: docs/performance.md.
 //
 // field_grid: one cell per TL_W consecutive pixels of TL_GRID_ROWS rows (row-major
-//   output, interleaved channels). Pixel centres follow texlib/graph/grid.py:
+//   output, interleaved channels; row r starts `pitch` pixels after row r - 1, so a render
+//   can fill a rect of a larger image, an atlas page). Pixel centres follow texlib/graph/grid.py:
 //   x = x0 + (gx + c + 0.5) dx, y = y0 + (gy + r + 0.5) dy, the integer offsets exact.
 // field_points: TL_W * TL_FIELD_ROWS points of the coordinate arrays per cell (length padded
 //   to a multiple of that by the host).
@@ -66,6 +67,7 @@ static inline void _tl_store(__global tl_out_t *out, long first, int valid, real
 
 // The TL_GRID_ROWS x TL_W pixels from row r0, column c0.
 TL_INLINE void _tl_grid_cell(__global tl_out_t *out, const int rows, const int cols,
+                            const int pitch,
                             const long gx, const long gy, const coord_t x0, const coord_t y0,
                             const coord_t dx, const coord_t dy, const int r0, const int c0,
                             TL_GRAPH_PARAMS)
@@ -93,12 +95,13 @@ TL_INLINE void _tl_grid_cell(__global tl_out_t *out, const int rows, const int c
 #undef _TL_X
 #undef _TL_Y
     for (int i = 0; i < TL_GRID_ROWS && r0 + i < rows; ++i)
-        _tl_store(out, (long)(r0 + i) * cols + c0, valid, v + i * TL_CHANNELS);
+        _tl_store(out, (long)(r0 + i) * pitch + c0, valid, v + i * TL_CHANNELS);
 }
 
 // Block (bx, by) of cells.
 static __attribute__((noinline)) void _tl_grid_block(__global tl_out_t *out, const int rows,
-                                                     const int cols, const long gx, const long gy,
+                                                     const int cols, const int pitch,
+                                                     const long gx, const long gy,
                                                      const coord_t x0, const coord_t y0,
                                                      const coord_t dx, const coord_t dy,
                                                      const int bx, const int by, TL_GRAPH_PARAMS)
@@ -108,17 +111,18 @@ static __attribute__((noinline)) void _tl_grid_block(__global tl_out_t *out, con
         for (int i = 0; i < TL_BLOCK_X; ++i) {
             const int c0 = (bx * TL_BLOCK_X + i) * TL_W;
             if (r0 < rows && c0 < cols)
-                _tl_grid_cell(out, rows, cols, gx, gy, x0, y0, dx, dy, r0, c0, TL_GRAPH_ARGS);
+                _tl_grid_cell(out, rows, cols, pitch, gx, gy, x0, y0, dx, dy, r0, c0,
+                              TL_GRAPH_ARGS);
         }
     }
 }
 
 __kernel void field_grid(__global tl_out_t *out, const int rows, const int cols,
-                         const long gx, const long gy, const coord_t x0, const coord_t y0,
-                         const coord_t dx, const coord_t dy, TL_GRAPH_PARAMS)
+                         const int pitch, const long gx, const long gy, const coord_t x0,
+                         const coord_t y0, const coord_t dx, const coord_t dy, TL_GRAPH_PARAMS)
 {
-    _tl_grid_block(out, rows, cols, gx, gy, x0, y0, dx, dy, get_global_id(0), get_global_id(1),
-                   TL_GRAPH_ARGS);
+    _tl_grid_block(out, rows, cols, pitch, gx, gy, x0, y0, dx, dy, get_global_id(0),
+                   get_global_id(1), TL_GRAPH_ARGS);
 }
 
 #else  // TL_ENTRY_POINTS

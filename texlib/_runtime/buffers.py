@@ -14,12 +14,21 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 import pyopencl as cl
 
+from ..errors import InvalidArgumentError
 from .memory import check_memory
 
 if TYPE_CHECKING:
     from .context import Runtime
 
-__all__ = ["OutputBuffer", "aligned_empty", "copied_buffer", "host_buffer", "new_output"]
+__all__ = [
+    "OutputBuffer",
+    "aligned_empty",
+    "copied_buffer",
+    "host_buffer",
+    "new_output",
+    "row_pitch",
+    "row_span",
+]
 
 
 def aligned_empty(
@@ -50,6 +59,41 @@ def new_output(
     return aligned_empty(shape, dtype, zeroed=zeroed)
 
 
+def row_pitch(out: np.ndarray) -> int:
+    """Elements of ``out``'s first axis apart, in units of one row's pixel, for an array whose
+    rows are each contiguous (a C-contiguous array, or rows of a larger one: a view such as
+    ``page[r0:r1, c0:c1]``).
+
+    Raises
+    ------
+    InvalidArgumentError
+        If a row of ``out`` is not contiguous, or its rows are not a whole number of pixels
+        apart, or overlap.
+    """
+    if out.flags.c_contiguous or out.ndim < 2:
+        return int(out.shape[1]) if out.ndim >= 2 else 0
+    packed, step = [], out.itemsize  # the strides of a C-contiguous row
+    for n in reversed(out.shape[1:]):
+        packed.insert(0, step)
+        step *= n
+    pixel = packed[0]
+    pitch, rest = divmod(out.strides[0], pixel)
+    if list(out.strides[1:]) != packed or rest or pitch < out.shape[1]:
+        raise InvalidArgumentError(
+            "out must be C-contiguous or rows of a C-contiguous array (each row contiguous, "
+            f"rows a whole number of pixels apart), got strides {out.strides}"
+        )
+    return int(pitch)
+
+
+def row_span(out: np.ndarray) -> np.ndarray:
+    """The contiguous 1-D span of memory from ``out``'s first element to its last, for
+    rows of a larger array (see :func:`row_pitch`): a kernel writes the rows at their pitch."""
+    row_pitch(out)
+    count = (out.shape[0] - 1) * out.strides[0] // out.itemsize + out[0].size
+    return np.lib.stride_tricks.as_strided(out, shape=(count,), strides=(out.itemsize,))
+
+
 def host_buffer(context: cl.Context, array: np.ndarray) -> cl.Buffer:
     """A read-only buffer over a C-contiguous array (used in place on CPU devices)."""
     return cl.Buffer(context, cl.mem_flags.READ_ONLY | cl.mem_flags.USE_HOST_PTR, hostbuf=array)
@@ -71,6 +115,11 @@ class OutputBuffer:
     """
 
     def __init__(self, rt: Runtime, out: np.ndarray, *, keep_contents: bool = False) -> None:
+        # a view of rows in a larger array (an atlas page's rect) is handed over as the
+        # contiguous span from its first to its last element: the kernel writes the rows at
+        # their pitch, and the elements between them go to the device and back unchanged
+        if not out.flags.c_contiguous:
+            out, keep_contents = row_span(out), True
         self.queue, self.out = rt.queue, out
         mf = cl.mem_flags
         self.zero_copy = rt.facts.host_unified_memory

@@ -299,9 +299,11 @@ class Field:
             in double, so huge coordinates stay exact); ``"float64"``: everything in double
             (devices with fp64).
         out : numpy.ndarray, optional
-            A C-contiguous array of the result's shape and ``dtype`` to write into (and
-            return) instead of a new one: repeated renders then skip allocating and
-            first-touching fresh memory.
+            An array of the result's shape and ``dtype`` to write into (and return)
+            instead of a new one: repeated renders then skip allocating and first-touching
+            fresh memory. It is C-contiguous or rows of a C-contiguous array (a view such as
+            ``page[r0:r1, c0:c1]``): a field then renders straight into its rect of a larger
+            image, and the pixels around the rect are left as they were.
 
         Returns
         -------

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 import pyopencl as cl
 
-from .._runtime.buffers import OutputBuffer, aligned_empty
+from .._runtime.buffers import OutputBuffer, aligned_empty, row_pitch
 from .._runtime.context import ContextArg, Runtime, runtime
 from .._runtime.memory import check_memory, opencl_operation
 from .._runtime.validate import check_choice, check_coordinates, check_int, check_shape
@@ -94,17 +94,20 @@ def _to_integer(values: np.ndarray, dtype: np.dtype, out: np.ndarray | None) -> 
 
 
 def _check_out(out: np.ndarray, shape: tuple[int, ...], dtype: np.dtype) -> np.ndarray:
+    """``out`` if it is a writeable ``dtype`` array of ``shape`` whose rows are each
+    contiguous: C-contiguous, or rows of a larger array (a rect of an atlas page)."""
     if not (
         isinstance(out, np.ndarray)
         and out.shape == shape
         and out.dtype == dtype
-        and out.flags.c_contiguous
         and out.flags.writeable
     ):
         raise InvalidArgumentError(
-            f"out must be a writeable C-contiguous {dtype} array of shape {shape}, got "
+            f"out must be a writeable {dtype} array of shape {shape} (C-contiguous, or rows "
+            f"of a C-contiguous array), got "
             f"{getattr(out, 'dtype', type(out).__name__)} {getattr(out, 'shape', '')}"
         )
+    row_pitch(out)  # refuses other layouts by name
     return out
 
 
@@ -189,6 +192,7 @@ def _render_grids(
     else:
         out = _check_out(out, out_shape, gen.out_dtype)
         check_memory(rt.facts, what, inputs=[band * row_bytes])
+    pitch = row_pitch(out)
     coord = gen.coord_dtype.type
     kernel = codegen.kernel_for(rt, gen)
     bx, by = codegen.field_block(gen.facts)
@@ -203,6 +207,7 @@ def _render_grids(
                 out=buf.buffer,
                 rows=n,
                 cols=cols,
+                pitch=pitch,
                 gx=gx.offset,
                 gy=gy.offset + r0,
                 x0=coord(gx.origin),
