@@ -72,7 +72,8 @@ def row_pitch(out: np.ndarray) -> int:
     """
     if out.flags.c_contiguous or out.ndim < 2:
         return int(out.shape[1]) if out.ndim >= 2 else 0
-    packed, step = [], out.itemsize  # the strides of a C-contiguous row
+    packed: list[int] = []  # the strides of a C-contiguous row
+    step = out.itemsize
     for n in reversed(out.shape[1:]):
         packed.insert(0, step)
         step *= n
