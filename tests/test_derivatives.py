@@ -206,16 +206,16 @@ def test_fract_has_the_slope_of_its_argument():
 _NUMERIC = {
     "value": lambda: tl.value_noise(scale=4, seed=2),
     "value-bicubic": lambda: tl.value_noise(scale=4, seed=2, interp="bicubic"),
-    "voronoi-f1": lambda: tl.voronoi(scale=4, seed=2, output="f1"),
+    "voronoi-edge": lambda: tl.voronoi(scale=4, seed=2, output="edge"),
 }
 
 
 @pytest.mark.parametrize(
     "name",
-    ["value", pytest.param("value-bicubic", marks=pytest.mark.slow), "voronoi-f1"],
+    ["value", pytest.param("value-bicubic", marks=pytest.mark.slow), "voronoi-edge"],
 )
 def test_numeric_generators_are_within_their_stated_step_error(name):
-    # value noise and Voronoi distances: central differences of 2^-10 cells
+    # value noise and the Voronoi edge distance: central differences of 2^-10 cells
     noise = _NUMERIC[name]()
     dx, dy = noise.gradient()
     got = tl.stack(dx, dy).render((1, 1), region=(0.31, 0.62, 0.3101, 0.6201))[0, 0]
@@ -247,3 +247,35 @@ def test_tileable_fields_have_tileable_gradients():
     a = g.render((8, 32), region=(0.0, 0.0, 1.0, 0.25))
     b = g.render((8, 32), region=(1.0, 0.0, 2.0, 0.25))
     assert_allclose(a, b, atol=1e-4)
+
+
+@pytest.mark.parametrize("metric", ["euclidean", "manhattan", "chebyshev", "minkowski"])
+@pytest.mark.parametrize("output", ["f1", "f2", "f2-f1"])
+def test_voronoi_distances_differentiate_exactly(metric, output):
+    # the gradient of the distance to the site(s) the search found, against float64 central
+    # differences of the reference, near the origin and 1e5 cells out; points whose two
+    # one-sided differences disagree straddle a cell border (no derivative there) and are
+    # left out
+    from reference import voronoi as vref
+
+    scale, n, h = 5.0, 24, 1e-5
+    for x0 in (0.0, 2e4):
+        region = (x0 + 0.13, 0.41, x0 + 1.13, 1.41)
+        field = tl.voronoi(scale=scale, seed=3, metric=metric, exponent=2.5, output=output)
+        dx, dy = field.gradient()
+        got = tl.stack(dx, dy).render((n, n), region=region, dtype=np.float64, precision="float64")
+        xs = region[0] + (np.arange(n) + 0.5) / n
+        ys = region[1] + (np.arange(n) + 0.5) / n
+        px, py = np.meshgrid(scale * xs, scale * ys)
+
+        def ref(ax, ay):
+            return vref.voronoi(ax, ay, 3, metric=metric, exponent=2.5, output=output)
+
+        centre = ref(px, py)
+        for k, (ox, oy) in enumerate(((h, 0.0), (0.0, h))):
+            ahead = (ref(px + ox, py + oy) - centre) / h
+            behind = (centre - ref(px - ox, py - oy)) / h
+            smooth = np.abs(ahead - behind) < 1e-2
+            assert smooth.mean() > 0.9
+            want = scale * 0.5 * (ahead + behind)
+            assert_allclose(got[..., k][smooth], want[smooth], rtol=0, atol=1e-5 * scale)

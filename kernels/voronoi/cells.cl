@@ -109,6 +109,7 @@ typedef struct {
     uint s;        // mix(seed)
     coord_t period;
     real_t jitter;
+    int track_second;  // keep the second nearest site's position (for F2's derivatives)
 } _tl_vor_point;
 
 // Site of the cell whose hash terms are tx, ty, at offset (a, b) from the point's cell,
@@ -140,6 +141,7 @@ static inline realv _tl_vor_bound(const _tl_vor_point *q, int r)
 typedef struct {
     realv k1, k2;     // keys of the nearest and second nearest sites
     realv s1x, s1y;   // nearest site, relative to the point's cell origin
+    realv s2x, s2y;   // second nearest site (kept only with the point's track_second)
     uintv h1;         // its hash
     intv t1;          // its tie key: 64 b + a (smaller row, then column, wins)
     intv a1, b1;      // its cell offset
@@ -152,7 +154,12 @@ static inline void _tl_vor_consider(const _tl_vor_point *q, _tl_vor_best *best, 
     int tie = 64 * b + a;
     rmaskv closer = key < best->k1 || (key == best->k1 && TL_RMASK(tie < best->t1));
     intv icloser = TL_CONVERT(int, closer);
-    best->k2 = TL_SELECT(TL_SELECT(best->k2, key, key < best->k2), best->k1, closer);
+    rmaskv second = key < best->k2;
+    if (q->track_second) {
+        best->s2x = TL_SELECT(TL_SELECT(best->s2x, sx, second), best->s1x, closer);
+        best->s2y = TL_SELECT(TL_SELECT(best->s2y, sy, second), best->s1y, closer);
+    }
+    best->k2 = TL_SELECT(TL_SELECT(best->k2, key, second), best->k1, closer);
     best->k1 = TL_SELECT(best->k1, key, closer);
     best->s1x = TL_SELECT(best->s1x, sx, closer);
     best->s1y = TL_SELECT(best->s1y, sy, closer);
@@ -394,11 +401,13 @@ static inline void _tl_vor_smooth_ring(const _tl_vor_point *q, int r, int metric
     }
 }
 
-// The exact nearest (and second nearest) site search of the header.
+// The exact nearest (and second nearest) site search of the header; with track_second it
+// also keeps the second nearest site's position.
 static inline void _tl_vor_search(coordv px, coordv py, uint seed, coord_t period, real_t jitter,
-                           real_t exponent, int metric, int need_f2, _tl_vor_point *q,
-                           _tl_vor_best *best)
+                           real_t exponent, int metric, int need_f2, int track_second,
+                           _tl_vor_point *q, _tl_vor_best *best)
 {
+    q->track_second = track_second;
     uintv n0, n1;
     tl_lattice2(px, period, &q->cx, &n0, &q->fx);
     tl_lattice2(py, period, &q->cy, &n1, &q->fy);
@@ -408,7 +417,7 @@ static inline void _tl_vor_search(coordv px, coordv py, uint seed, coord_t perio
     q->jitter = jitter;
     const realv inf = (realv)((real_t)INFINITY);
     best->k1 = best->k2 = inf;
-    best->s1x = best->s1y = (realv)((real_t)0);
+    best->s1x = best->s1y = best->s2x = best->s2y = (realv)((real_t)0);
     best->h1 = (uintv)0u;
     best->t1 = (intv)(1 << 20);
     best->a1 = best->b1 = (intv)0;
@@ -422,6 +431,39 @@ static inline void _tl_vor_search(coordv px, coordv py, uint seed, coord_t perio
 }
 
 // ---- public ---------------------------------------------------------------------------------
+
+// The gradient, with respect to the point, of its distance under `metric` to a site at
+// (dx, dy) = point - site and distance d: euclidean (dx, dy) / d; manhattan the signs;
+// chebyshev the sign along the dominant axis; minkowski(e) sign |.|^(e-1) / d^(e-1) (each
+// component of grad (|dx|^e + |dy|^e)^(1/e)). 0 where d = 0, where it is not defined.
+static inline void _tl_vor_distance_gradient(realv dx, realv dy, realv d, int metric, real_t e,
+                                             realv *gx, realv *gy)
+{
+    const realv zero = (realv)((real_t)0), one = (realv)((real_t)1);
+    const realv sx = TL_SELECT(TL_SELECT(zero, one, dx > zero), -one, dx < zero);
+    const realv sy = TL_SELECT(TL_SELECT(zero, one, dy > zero), -one, dy < zero);
+    const realv ax = TL_FABS(dx), ay = TL_FABS(dy);
+    const rmaskv defined = d > zero;
+    const realv safe_d = TL_SELECT(one, d, defined);
+    if (metric == TL_VORONOI_EUCLIDEAN) {
+        *gx = dx / safe_d;
+        *gy = dy / safe_d;
+    } else if (metric == TL_VORONOI_MANHATTAN) {
+        *gx = sx;
+        *gy = sy;
+    } else if (metric == TL_VORONOI_CHEBYSHEV) {
+        const rmaskv along_x = ax >= ay;
+        *gx = TL_SELECT(zero, sx, along_x);
+        *gy = TL_SELECT(sy, zero, along_x);
+    } else {
+        // (|c| / d)^(e - 1), with |c| <= d, so nothing overflows; 0 where c = 0 (for
+        // e < 1 a cusp there, where the distance has no derivative)
+        *gx = TL_SELECT(zero, sx * tl_pow_pos(ax / safe_d, e - (real_t)1), ax > zero);
+        *gy = TL_SELECT(zero, sy * tl_pow_pos(ay / safe_d, e - (real_t)1), ay > zero);
+    }
+    *gx = TL_SELECT(zero, *gx, defined);
+    *gy = TL_SELECT(zero, *gy, defined);
+}
 
 // A scalar Voronoi output (everything but position) at lattice positions (px, py).
 // Distances (F1, F2, F2 - F1, edge, smooth F1) are NaN at a NaN position, like the noises'
@@ -483,7 +525,7 @@ TL_INLINE realv tl_voronoi2(coordv px, coordv py, uint seed, coord_t period, rea
     _tl_vor_point q;
     _tl_vor_best best;
     int need_f2 = output == TL_VORONOI_F2 || output == TL_VORONOI_F2_MINUS_F1;
-    _tl_vor_search(px, py, seed, period, jitter, exponent, metric, need_f2, &q, &best);
+    _tl_vor_search(px, py, seed, period, jitter, exponent, metric, need_f2, 0, &q, &best);
     const realv v = _tl_voronoi2_value(&q, &best, period, exponent, smoothness, metric, output);
     if (output == TL_VORONOI_CELL_VALUE || output == TL_VORONOI_CELL_ID)
         return v;
@@ -497,7 +539,41 @@ TL_INLINE void tl_voronoi2_position(coordv px, coordv py, uint seed, coord_t per
 {
     _tl_vor_point q;
     _tl_vor_best best;
-    _tl_vor_search(px, py, seed, period, jitter, exponent, metric, 0, &q, &best);
+    _tl_vor_search(px, py, seed, period, jitter, exponent, metric, 0, 0, &q, &best);
     *sx = tl_floor_coord(px) + TL_COORD(_TL_VOR_NAN_AT_NAN(q, best.s1x));
     *sy = tl_floor_coord(py) + TL_COORD(_TL_VOR_NAN_AT_NAN(q, best.s1y));
+}
+
+// F1, F2 or F2 - F1 at lattice positions (px, py) with the bits of tl_voronoi2, and into
+// d[0], d[1] its partial derivatives with respect to px and py (lattice units): each
+// distance is differentiable where its site is unique (away from the cells' borders for F1,
+// and from the borders of the second-order cells for F2), with the gradient of the metric's
+// distance to that site (_tl_vor_distance_gradient).
+TL_INLINE realv tl_voronoi2_d(coordv px, coordv py, uint seed, coord_t period, real_t jitter,
+                              real_t exponent, real_t smoothness, int metric, int output,
+                              realv *d)
+{
+    _tl_vor_point q;
+    _tl_vor_best best;
+    const int need_f2 = output != TL_VORONOI_F1;
+    _tl_vor_search(px, py, seed, period, jitter, exponent, metric, need_f2, need_f2, &q, &best);
+    const realv v = _tl_voronoi2_value(&q, &best, period, exponent, smoothness, metric, output);
+    realv g1x, g1y, g2x, g2y;
+    _tl_vor_distance_gradient(q.fx - best.s1x, q.fy - best.s1y,
+                              _tl_vor_dist_of(best.k1, metric), metric, exponent, &g1x, &g1y);
+    _tl_vor_distance_gradient(q.fx - best.s2x, q.fy - best.s2y,
+                              _tl_vor_dist_of(best.k2, metric), metric, exponent, &g2x, &g2y);
+    if (output == TL_VORONOI_F1) {
+        d[0] = g1x;
+        d[1] = g1y;
+    } else if (output == TL_VORONOI_F2) {
+        d[0] = g2x;
+        d[1] = g2y;
+    } else {
+        d[0] = g2x - g1x;
+        d[1] = g2y - g1y;
+    }
+    d[0] = _TL_VOR_NAN_AT_NAN(q, d[0]);
+    d[1] = _TL_VOR_NAN_AT_NAN(q, d[1]);
+    return _TL_VOR_NAN_AT_NAN(q, v);
 }

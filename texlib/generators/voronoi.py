@@ -84,9 +84,30 @@ class Voronoi(Generator):
         return ("voronoi", self.tileable, int(self.metric), int(self.output))
 
     def derivative_rule(self) -> str:
-        # cell values, ids and site positions are constant within each cell
+        # cell values, ids and site positions are constant within each cell; F1, F2 and
+        # F2 - F1 are distances to the sites the search found, differentiated in the kernel
         constant = (VoronoiOutput.CELL_VALUE, VoronoiOutput.CELL_ID, VoronoiOutput.POSITION)
-        return "zero" if self.output in constant else "numeric"
+        if self.output in constant:
+            return "zero"
+        exact = (VoronoiOutput.F1, VoronoiOutput.F2, VoronoiOutput.F2_MINUS_F1)
+        return "exact" if self.output in exact else "numeric"
+
+    def jet_exprs(
+        self, em: Emitter, positions: Sequence[str], seed: str, period: str, extra: Sequence[str]
+    ) -> tuple[str, list[str]]:
+        if self.derivative_rule() != "exact":
+            return super().jet_exprs(em, positions, seed, period, extra)
+        jitter, exponent, smoothness = extra
+        d = em.fresh()
+        em.line(f"realv {d}[2];")
+        value = em.declare(
+            "real",
+            f"tl_voronoi2_d({', '.join(positions)}, {seed}, {period}, (real_t){jitter}, "
+            f"(real_t){exponent}, (real_t){smoothness}, {int(self.metric)}, "
+            f"{int(self.output)}, {d})",
+        )
+        names = [em.declare("real", f"{d}[{a}]") for a in range(2)]
+        return value, names
 
     def value_range(self) -> Interval:
         # a point's own cell holds a site within (1 + jitter) / 2 of it on each axis, which
