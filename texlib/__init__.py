@@ -13,7 +13,7 @@ device installed from PyPI) or any other OpenCL device.
 
 from __future__ import annotations
 
-from . import filters, io, light, mapping, materials, raster, resample
+from . import atlas, filters, io, light, mapping, materials, raster, resample
 from ._runtime.context import clear_caches
 from .colour import (
     blend,
@@ -125,6 +125,7 @@ __all__ = [
     "acos",
     "ambient_occlusion",
     "asin",
+    "atlas",
     "atan",
     "atan2",
     "bands",

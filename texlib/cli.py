@@ -1,4 +1,4 @@
-"""The ``texlib`` command: ``info``, ``gallery`` and ``render``."""
+"""The ``texlib`` command: ``info``, ``gallery``, ``render`` and ``atlas``."""
 
 from __future__ import annotations
 
@@ -84,15 +84,24 @@ def _reporter(args: argparse.Namespace) -> Callable[[str], None] | None:
 
 
 def cmd_gallery(args: argparse.Namespace) -> int:
-    """Render every gallery panel and the index page."""
-    from .gallery import build_gallery
+    """Render the gallery panels that changed (all with ``--force``) and the index page;
+    with ``--watch``, again whenever a panel script changes, until Ctrl-C."""
+    from .gallery import build_gallery, watch_gallery
 
+    if args.watch:
+        # a watch is looked at: its lines are printed even when piped (not with --quiet)
+        report = None if args.quiet else print
+        watch_gallery(args.out, size=args.size, progress=report, jobs=args.jobs, force=args.force)
+        return 0
     start = time.perf_counter()
-    done = build_gallery(args.out, size=args.size, progress=_reporter(args))
+    done = build_gallery(
+        args.out, size=args.size, progress=_reporter(args), jobs=args.jobs, force=args.force
+    )
     if not args.quiet:
+        rendered = sum(p.rendered for p in done)
         print(
-            f"wrote {len(done)} panels and {Path(args.out) / 'index.html'} "
-            f"in {time.perf_counter() - start:.1f} s"
+            f"wrote {rendered} panels ({len(done) - rendered} unchanged, skipped) and "
+            f"{Path(args.out) / 'index.html'} in {time.perf_counter() - start:.2f} s"
         )
     return 0
 
@@ -214,9 +223,27 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
     info = sub.add_parser("info", help="show the OpenCL device and its capabilities")
     info.set_defaults(run=cmd_info)
-    gallery = sub.add_parser("gallery", help="render the gallery panels and index.html")
+    gallery = sub.add_parser(
+        "gallery",
+        help="render the gallery panels and index.html",
+        description="Render the gallery panels and index.html. Only the panels whose script, "
+        "kernel sources, size, device or texlib version changed are rendered again (the keys "
+        "are in OUT/.texlib-gallery.json).",
+    )
     gallery.add_argument("--out", default="gallery-out", help="output folder (gallery-out)")
     gallery.add_argument("--size", type=int, default=512, help="panel side in pixels (512)")
+    gallery.add_argument("--force", action="store_true", help="render every panel, changed or not")
+    gallery.add_argument(
+        "--jobs",
+        type=int,
+        default=None,
+        help="processes that build the kernels of the panels to render (the CPU count)",
+    )
+    gallery.add_argument(
+        "--watch",
+        action="store_true",
+        help="keep running: render a panel again whenever its script changes (Ctrl-C stops)",
+    )
     gallery.add_argument("-q", "--quiet", action="store_true", help="print nothing but errors")
     gallery.set_defaults(run=cmd_gallery)
     render = sub.add_parser(
@@ -276,6 +303,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="show the whole traceback of an error in the field file",
     )
     render.set_defaults(run=cmd_render)
+    from .atlas.spec import add_command as add_atlas_command
+
+    add_atlas_command(sub)
     return parser
 
 
