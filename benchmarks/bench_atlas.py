@@ -16,7 +16,8 @@ with a square page (``square=True``, like for like) and with a free page aspect 
 default). Times: one pack of the 400 glyphs into a fixed page (the square side rectpack's
 MaxRects-BSSF needed) with one MaxRects heuristic, texlib's page search with one heuristic and
 with ``"best"``, median of ``--repeats`` (texlib and rectpack take turns). Writes
-``benchmarks/results/atlas.md``.
+``benchmarks/results/atlas.md``. Last, the same sets as atlases (``tl.atlas.pack``):
+occupancy with gutters, and with mip-safe alignment, with the bleed check's count.
 
 Run: ``python benchmarks/bench_atlas.py [--seeds 3] [--repeats 7] [--no-peer]`` (rectpack:
 ``pip install rectpack==0.2.2``; its bisections take several minutes).
@@ -197,6 +198,30 @@ def timings(repeats: int, peer: bool) -> dict[str, float]:
     return times
 
 
+#: the atlas settings compared: gutters only, and mip-safe for levels 0-2 and 0-4
+ATLAS_SETTINGS = (
+    ("padding 0", {"padding": 0}),
+    ("padding 2", {"padding": 2}),
+    ("mip-safe, 3 levels", {"padding": 2, "mip_levels": 2}),
+    ("mip-safe, 5 levels", {"padding": 2, "mip_levels": 4}),
+)
+
+
+def atlas_occupancies(seed: int = 0) -> dict[str, dict[str, tuple[float, int, int]]]:
+    """Per set and setting: tl.atlas.pack's occupancy (item texels over page area), the
+    bleed check's contaminated texels (at the levels the setting makes safe, level 0 for
+    the others) and the pages' count, for the set's sizes as items (no rotation)."""
+    table: dict[str, dict[str, tuple[float, int, int]]] = {}
+    for kind in SETS:
+        items = {n: np.zeros((h, w), np.float32) for n, (w, h) in slot_set(kind, seed).items()}
+        row = table.setdefault(kind, {})
+        for label, settings in ATLAS_SETTINGS:
+            atlas = texlib.atlas.pack(items, alias=False, **settings)  # type: ignore[arg-type]
+            report = atlas.check_bleed()
+            row[label] = (atlas.occupancy, report.contaminated, len(atlas))
+    return table
+
+
 # ---- report ------------------------------------------------------------------------------------
 
 
@@ -204,7 +229,9 @@ def _pct(values: list[float]) -> str:
     return f"{100 * statistics.mean(values):.1f}"
 
 
-def markdown(table: dict, times: dict[str, float], seeds: int, peer: bool) -> str:
+def markdown(
+    table: dict, times: dict[str, float], seeds: int, peer: bool, atlases: dict | None = None
+) -> str:
     machine = f"{cpu_model()}, {os.cpu_count()} cores, Python {platform.python_version()}"
     today = datetime.date.today().isoformat()
     peers = ""
@@ -255,6 +282,21 @@ def markdown(table: dict, times: dict[str, float], seeds: int, peer: bool) -> st
             texlib_fixed = "fixed page" in label and label.startswith("texlib")
             ratio = f" {ref / seconds:.0f} |" if texlib_fixed and ref else " |"
         lines.append(f"| {label} | {seconds * 1e3:.1f} |{ratio}")
+    if atlases:
+        labels = [label for label, _ in ATLAS_SETTINGS]
+        lines += [
+            "",
+            "Atlases with gutters (`tl.atlas.pack`, the sets' sizes as items, seed 0, no "
+            "rotation): occupancy = item texels / page area (gutters and alignment count as "
+            "waste), then the bleed check's contaminated texels (levels 0-2 and 0-4 for the "
+            "mip-safe settings, level 0 otherwise), then pages:",
+            "",
+            "| set | " + " | ".join(labels) + " |",
+            "|---|" + "---:|" * len(labels),
+        ]
+        for kind, row in atlases.items():
+            cells = [f"{100 * row[k][0]:.1f}% / {row[k][1]} / {row[k][2]}" for k in labels]
+            lines.append(f"| {kind} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -274,7 +316,7 @@ def main(argv: list[str] | None = None) -> int:
             return 1
     times = timings(args.repeats, peer)
     table = occupancies(args.seeds, peer)
-    text = markdown(table, times, args.seeds, peer)
+    text = markdown(table, times, args.seeds, peer, atlas_occupancies())
     print(text)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.write_text(text)
