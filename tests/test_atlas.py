@@ -312,9 +312,8 @@ def test_mip_mapped_files_hold_the_checked_chain(tmp_path, image_format):
     chain = atlas.mip_chain(0, levels=3)
     reader = oiio.ImageInput.open(path)
     try:
-        for level in range(3):  # EXR: MIP levels of one subimage; TIFF: subimages
-            where = (0, level) if image_format == "exr-mip" else (level, 0)
-            assert reader.seek_subimage(*where)
+        for level in range(3):  # MIP levels, in EXR and TIFF alike
+            assert reader.seek_subimage(0, level)
             assert_array_equal(reader.read_image("float"), chain[level])
     finally:
         reader.close()

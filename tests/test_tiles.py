@@ -142,7 +142,7 @@ def _levels(path: Path, count: int) -> list[np.ndarray]:
     levels = []
     try:
         for k in range(count):
-            subimage, miplevel = (0, k) if path.suffix == ".exr" else (k, 0)
+            subimage, miplevel = 0, k  # MIP levels, in EXR and TIFF alike
             assert inp.seek_subimage(subimage, miplevel)
             assert inp.spec().tile_width > 0  # tiled
             levels.append(inp.read_image(subimage, miplevel, 0, inp.spec().nchannels, "float"))

@@ -24,9 +24,9 @@ if TYPE_CHECKING:
 
 __all__ = ["IMAGE_FORMATS", "save"]
 
-#: page image formats: file suffix. "exr-mip" is a tiled, MIP-mapped OpenEXR file (a ready
-#: texture); "tiff-mip" a tiled TIFF with the levels as subimages (OpenImageIO's TIFF writer
-#: has no MIP-map mode). Both hold the chain of Atlas.mip_chain, not a resampler's own.
+#: page image formats: file suffix. "exr-mip" and "tiff-mip" are tiled, MIP-mapped textures
+#: (the TIFF as OpenImageIO's make_texture writes one) holding the chain of Atlas.mip_chain,
+#: not a resampler's own.
 IMAGE_FORMATS = {
     "png": ".png",
     "exr": ".exr",
@@ -58,8 +58,8 @@ def save(
         Metadata to write, any of "texturepacker" (``prefix.json``, or ``prefix-N.json``
         per page), "libgdx" (``prefix.atlas``) and "texlib" (``prefix.texlib.json``).
     image_format : {"png", "exr", "tif", "tiff", "exr-mip", "tiff-mip"}
-        Page files; "exr-mip" writes a tiled, MIP-mapped OpenEXR texture and "tiff-mip" a
-        tiled TIFF with the levels as subimages, both holding every level of
+        Page files; "exr-mip" and "tiff-mip" write tiled, MIP-mapped OpenEXR and TIFF
+        textures (the TIFF as OpenImageIO's ``make_texture`` writes one), holding every level of
         :meth:`Atlas.mip_chain` (bleed-free down to ``mip_levels``) rather than a
         resampler's own chain, which would mix neighbouring items.
     bits, colorspace

@@ -8,8 +8,9 @@ next to the output while the file format wants the levels in order, so memory ho
 bands, never a level. Formats by suffix:
 
 ``.exr``   OpenEXR, tiled; a pyramid is a MIP-mapped tiled file (a ready texture).
-``.tif``   TIFF, tiled; a pyramid stores the levels as subimages (OpenImageIO's TIFF
-``.tiff`` writer has no MIP-map mode).
+``.tif``   TIFF, tiled; a pyramid is a MIP-mapped texture as OpenImageIO's ``make_texture``
+``.tiff`` writes one: the levels are the file's directories, each marked ``textureformat``
+           "Plain Texture", which OpenImageIO reads as MIP levels.
 ``.zarr``  A Zarr group: arrays ``"0"`` (the image), ``"1"``, ... (the levels), chunked by
            tile, with ``multiscales`` metadata listing them.
 
@@ -183,10 +184,14 @@ class _OiioSink:
         if self.compression:
             spec.attribute("compression", self.compression)
         if self.levels == 0:
-            if self.pyramid and self.exr:
+            if self.pyramid:
                 spec.attribute("textureformat", "Plain Texture")  # a MIP-mapped file
             ok = self.out.open(str(self.tmp), spec, "Create")
         else:
+            # TIFF has no MIP levels of its own: each level is a directory of its own, marked
+            # as a texture's like the first, and read back as a MIP level
+            if not self.exr:
+                spec.attribute("textureformat", "Plain Texture")
             ok = self.out.open(
                 str(self.tmp), spec, "AppendMIPLevel" if self.exr else "AppendSubimage"
             )
@@ -223,7 +228,7 @@ class _OiioSink:
         inp = self.oiio.ImageInput.open(str(self.tmp))
         if inp is None:
             raise FileError(f"the new file cannot be read back: {self.oiio.geterror()}")
-        subimage, miplevel = (0, level) if self.exr else (level, 0)
+        subimage, miplevel = 0, level
         try:
             if not inp.seek_subimage(subimage, miplevel):
                 raise FileError(f"the new file lacks level {level}: {inp.geterror()}")
