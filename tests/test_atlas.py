@@ -433,3 +433,19 @@ def test_texlib_atlas_command(tmp_path, capsys):
     assert cli.main(["atlas", str(spec), "-o", str(tmp_path / "bad"), "-q"]) == 1
     assert "`items`" in capsys.readouterr().err
     assert not (tmp_path / "bad").exists()
+
+
+def test_tileable_keyword_marks_items_and_pages_index():
+    rng = np.random.default_rng(11)
+    items = _random_items(rng, 3)
+    atlas = tl.atlas.pack(items, padding=3, tileable=["item001"])
+    assert [e.tileable for e in atlas.entries.values()] == [False, True, False]
+    g = atlas.gutter
+    want = np.pad(items["item001"], ((g, g), (g, g), (0, 0)), mode="wrap")
+    assert_array_equal(_slot(atlas, "item001")[: want.shape[0], : want.shape[1]], want)
+    assert all(e.tileable for e in tl.atlas.pack(items, tileable=True).entries.values())
+    assert atlas[0] is atlas.images[0] and len(list(atlas)) == len(atlas) == 1
+    with pytest.raises(ValueError, match="do not exist"):
+        tl.atlas.pack(items, tileable=["nope"])
+    with pytest.raises(TypeError, match="tileable"):
+        tl.atlas.pack(items, tileable="item001")

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import os
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -75,7 +75,9 @@ class Source:
         return self.shape != self.source_size
 
 
-def load_items(items: object, *, trim: bool, alias: bool) -> list[Source]:
+def load_items(
+    items: object, *, trim: bool, alias: bool, tileable: bool | Iterable[str] = False
+) -> list[Source]:
     """``items`` (a mapping of name to entry, or a list of ``(name, entry)`` pairs) as
     sources sorted by name, trimmed and aliased as asked.
 
@@ -89,6 +91,7 @@ def load_items(items: object, *, trim: bool, alias: bool) -> list[Source]:
         unsupported channel count, or a field comes without a valid shape.
     """
     pairs = _named_pairs(items)
+    wrapped = _tileable_names(tileable, [name for name, _ in pairs])
     for name, _ in pairs:
         if not isinstance(name, str):
             raise ArgumentTypeError(f"item names must be strings, got {name!r}")
@@ -97,11 +100,28 @@ def load_items(items: object, *, trim: bool, alias: bool) -> list[Source]:
                 f"item name {name!r} must be non-empty, one line, without edge spaces"
             )
     sources = [_source(name, entry) for name, entry in sorted(pairs, key=lambda p: p[0])]
+    for source in sources:
+        source.tileable = source.tileable or source.name in wrapped
     if trim:
         sources = [_trimmed(s) for s in sources]
     if alias:
         _mark_aliases(sources)
     return sources
+
+
+def _tileable_names(tileable: object, names: list[object]) -> set[object]:
+    """The names ``pack(tileable=...)`` marks: all, none or those listed (each an item)."""
+    if isinstance(tileable, bool):
+        return set(names) if tileable else set()
+    if isinstance(tileable, str) or not isinstance(tileable, Iterable):
+        raise ArgumentTypeError(
+            f"tileable must be True, False or a collection of item names, got {tileable!r}"
+        )
+    marked = set(tileable)
+    unknown = sorted(str(n) for n in marked - set(names))
+    if unknown:
+        raise InvalidArgumentError(f"tileable names items that do not exist: {unknown}")
+    return marked
 
 
 def _named_pairs(items: object) -> list[tuple[str, object]]:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
@@ -110,6 +110,13 @@ class Atlas:
     def __len__(self) -> int:
         return len(self.images)
 
+    def __getitem__(self, page: int) -> np.ndarray:
+        """Page ``page``'s image."""
+        return self.images[page]
+
+    def __iter__(self) -> Iterator[np.ndarray]:
+        return iter(self.images)
+
     @property
     def sizes(self) -> list[tuple[int, int]]:
         """``(width, height)`` of each page in texels."""
@@ -187,6 +194,7 @@ def pack(
     multiple_of: int = 1,
     square: bool = False,
     heuristic: str = "best",
+    tileable: bool | Iterable[str] = False,
     progress: Progress | None = None,
     jobs: int | None = None,
 ) -> Atlas:
@@ -221,6 +229,9 @@ def pack(
     power_of_two, multiple_of, square : bool, int, bool
         Page side constraints: powers of two, multiples of ``multiple_of`` (in [1, 4096];
         e.g. 4 for block compression), square pages.
+    tileable : bool or iterable of str
+        Items whose gutters wrap (tileable textures): all (True), none (False, default),
+        or those named; :func:`texlib.atlas.item` marks one item too.
     heuristic : str
         A packer of :data:`texlib.atlas.packing.HEURISTICS`; ``"best"`` tries them all with
         several sort orders and keeps the smallest pages (ties broken by name: the same
@@ -261,7 +272,7 @@ def pack(
     ):
         if not isinstance(flag, bool):
             raise ArgumentTypeError(f"{name} must be True or False, got {flag!r}")
-    sources = load_items(items, trim=trim, alias=alias)
+    sources = load_items(items, trim=trim, alias=alias, tileable=tileable)
     grid = 1 << levels if levels else 1
     gutter = max(padding, grid) if levels else padding
     unique = [s for s in sources if s.alias_of is None]

@@ -47,7 +47,14 @@ def build_from_spec(
     path = Path(spec)
     namespace = runpy.run_path(str(path), run_name="__texlib_atlas__")
     items = namespace.get("items")
-    if not isinstance(items, Mapping):
+    pairs: list[tuple[object, object]]
+    if isinstance(items, Mapping):
+        pairs = list(items.items())
+    elif isinstance(items, list | tuple) and all(
+        isinstance(p, tuple) and len(p) == 2 for p in items
+    ):  # (name, entry) pairs, whose names pack() checks for repeats
+        pairs = list(items)
+    else:
         raise InvalidArgumentError(
             f"{path}: define the atlas as a dict named `items` (name -> (field, (rows, cols)),"
             f" array or image path), got {type(items).__name__}"
@@ -67,7 +74,7 @@ def build_from_spec(
     save_kw = {k: settings.pop(k) for k in _SAVE_KEYS if k in settings}
     if jobs is not None:
         settings.setdefault("jobs", jobs)
-    resolved = {k: _relative_to(path.parent, v) for k, v in items.items()}
+    resolved = [(name, _relative_to(path.parent, entry)) for name, entry in pairs]
     atlas = pack(resolved, progress=progress, **settings)
     written = atlas.save(Path(out_dir) / name, progress=progress, **save_kw)
     return atlas, written
