@@ -182,7 +182,7 @@ class Atlas:
 
 
 def pack(
-    items: Mapping[str, object] | Sequence[tuple[str, object]],
+    items: Mapping[str, object] | Sequence[tuple[object, object]],
     *,
     max_size: int = 4096,
     padding: int = 2,
