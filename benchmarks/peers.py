@@ -23,8 +23,11 @@ from __future__ import annotations
 import functools
 import importlib
 import itertools
+import os
+import subprocess
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 from types import ModuleType
 from typing import Any
 
@@ -533,6 +536,94 @@ def vips_cellular_f1(shape: Shape, *, scale: float, seed: int, threads: int) -> 
 
 
 # --------------------------------------------------------------------------------------------
+# FastNoise2 1.1.1 (C++, runtime SIMD dispatch): no Python package, so a prebuilt driver,
+# ../shared/peers/fastnoise2/bench from the repository root (TEXLIB_FASTNOISE2 overrides the
+# path; see that folder's README.md). `bench --serve --n N --plane-z Z` reads lines
+# "<case> <threads> <warmup> <runs>" on stdin and answers "RES <ms>,<ms>,...": it times its
+# fills itself (threads started and joined inside the timing, into one prefaulted N x N
+# buffer reused by every call: no allocation, unlike the peers above), so these peers are
+# self-timed functions returning seconds (``fn.self_timed``), not arrays.
+#
+# Mapping: the driver's cases fix the frequency: 10 cells across N (perlin2d, perlin3d, fbm2d,
+# fbm3d) or 64 (fbm2d_f64, fbm3d_f64, cell2d_f64, cell3d_f64); it has --n (the side) but no
+# frequency option, so at a given N it offers N / 10 and N / 64 pixels per cell only.
+# Seed 1337 (fixed); FBm 8 octaves, lacunarity 2, gain 0.5; 3D on the plane z = PLANE_Z
+# lattice units (--plane-z); cellular: Euclidean F1 (distance), jitter 1.0 (0.437 of a cell
+# in 2D), 3x3 search. Samples at integer pixel positions (half a pixel from texlib's centres).
+# --------------------------------------------------------------------------------------------
+FASTNOISE2_ENV = "TEXLIB_FASTNOISE2"
+FASTNOISE2_DEFAULT = "../shared/peers/fastnoise2/bench"  # from the repository root
+#: workload -> {cells across: driver case}
+FASTNOISE2_CASES: dict[str, dict[int, str]] = {
+    "perlin2d": {10: "perlin2d"},
+    "perlin3d": {10: "perlin3d"},
+    "fbm2d": {10: "fbm2d", 64: "fbm2d_f64"},
+    "fbm3d": {10: "fbm3d", 64: "fbm3d_f64"},
+    "cellular_f1": {64: "cell2d_f64"},
+}
+
+
+def fastnoise2_path() -> Path | None:
+    """The FastNoise2 driver ($TEXLIB_FASTNOISE2, else FASTNOISE2_DEFAULT from the repository
+    root), or None when it is not an executable file."""
+    path = Path(os.environ.get(FASTNOISE2_ENV) or FASTNOISE2_DEFAULT)
+    if not path.is_absolute():
+        path = Path(__file__).resolve().parent.parent / path
+    return path if path.is_file() and os.access(path, os.X_OK) else None
+
+
+class FastNoise2:
+    """One ``bench --serve`` process for N x N fills (3D cases on z = ``plane_z``)."""
+
+    def __init__(self, path: Path, n: int, plane_z: float = PLANE_Z) -> None:
+        self.n = n
+        self._proc = subprocess.Popen(
+            [str(path), "--serve", "--n", str(n), "--plane-z", repr(float(plane_z))],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+            bufsize=1,
+        )
+        self.simd = self._ask("simd").split()[-1]
+
+    def _ask(self, line: str) -> str:
+        assert self._proc.stdin is not None
+        assert self._proc.stdout is not None
+        self._proc.stdin.write(line + "\n")
+        self._proc.stdin.flush()
+        return self._proc.stdout.readline().strip()
+
+    def times(self, case: str, threads: int, warmup: int = 0, runs: int = 1) -> list[float]:
+        """``runs`` timed fills of ``case`` (after ``warmup`` untimed ones), in seconds."""
+        answer = self._ask(f"{case} {threads} {warmup} {runs}")
+        if not answer.startswith("RES"):
+            raise RuntimeError(f"FastNoise2 {case}: {answer!r}")
+        fields = answer.split()
+        return [float(ms) / 1e3 for ms in fields[1].split(",")] if runs else []
+
+    def timer(self, case: str, threads: int) -> Callable[[], float]:
+        """A self-timed function: one fill, returning its duration in seconds."""
+
+        def fill() -> float:
+            return self.times(case, threads)[0]
+
+        fill.self_timed = True  # type: ignore[attr-defined]
+        return fill
+
+    def close(self) -> None:
+        """End the driver (EOF on its stdin)."""
+        if self._proc.poll() is None:
+            assert self._proc.stdin is not None
+            self._proc.stdin.close()
+            self._proc.wait(timeout=10)
+
+
+def fastnoise2_case(workload: str, scale: float) -> str | None:
+    """The driver case computing ``workload`` at ``scale`` cells across N, if there is one."""
+    return FASTNOISE2_CASES.get(workload, {}).get(int(scale)) if scale == int(scale) else None
+
+
+# --------------------------------------------------------------------------------------------
 
 
 def _versions() -> dict[str, str]:
@@ -584,6 +675,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"peers: {_versions()}")
     for peer, why in SKIPPED.items():
         print(f"skipped {peer}: {why}")
+    fn2 = fastnoise2_path()
+    print(
+        f"FastNoise2 driver: {fn2}" if fn2 else f"skipped FastNoise2: no driver (${FASTNOISE2_ENV})"
+    )
     if args.list:
         return 0
     thread_counts = [int(t) for t in args.threads.split(",")]

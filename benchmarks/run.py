@@ -5,13 +5,18 @@ Msamples/s end to end into a new NumPy array (median of ``--repeats`` renders af
 warm-up that builds the kernel), the max and RMS error against the float64 NumPy reference
 (``tests/reference``) on a 512x512 tile of the same pixel grid (a region render equals the
 same pixels of the whole, bit for bit), and the same work done by the peers in
-``benchmarks/peers.py`` with 1 and 2 threads, as ratios (texlib's float32 renders and the
-peers take turns in short blocks, so that a ratio sees the same machine: this VM drifts up
-to 2x within a minute). A write-only kernel gives the roof,
-and fresh processes measure the cold and warm (PoCL cache) build latency.
+``benchmarks/peers.py`` (FastNoise2 through its prebuilt driver where present) with
+``--threads-peer`` threads (default 2: texlib uses every core, so do the peers) and with 1
+thread, as ratios (texlib's float32 renders and the peers take turns in short blocks, so
+that a ratio sees the same machine: this VM drifts up to 2x within a minute). A write-only
+kernel gives the roof, a frequency sweep times Perlin 2D and fBm-8 2D at 2 to 512 pixels
+per cell against every peer that can set its frequency, and fresh processes measure the
+cold and warm (PoCL cache) build latency. The header names the CPU, its vector ISA
+(``/proc/cpuinfo`` flags) and the vector width texlib picked (``texlib info``).
 
-Run ``python benchmarks/run.py`` (peers: ``bash benchmarks/setup_peers.sh`` first). It writes
-``benchmarks/results/results.md`` and ``benchmarks/results/speed_vs_error.png``.
+Run ``python benchmarks/run.py`` (peers: ``bash benchmarks/setup_peers.sh`` first;
+``--quick``: 512x512, 3 repeats, no build latency, Voronoi study or filter/raster sections).
+It writes ``benchmarks/results/results.md`` and ``benchmarks/results/speed_vs_error.png``.
 """
 
 from __future__ import annotations
@@ -23,6 +28,7 @@ import subprocess
 import sys
 import tempfile
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -33,13 +39,21 @@ sys.path[:0] = [str(HERE), str(HERE.parent / "tests")]
 import peers  # noqa: E402
 from reference import noise as ref  # noqa: E402
 from reference import voronoi as vref  # noqa: E402
-from timing import alternating_medians, cpu_model, median_time, msamples_per_s  # noqa: E402
+from timing import (  # noqa: E402
+    alternating_medians,
+    cpu_model,
+    median_time,
+    msamples_per_s,
+    vector_isa,
+)
 
 import texlib as tl  # noqa: E402
 
 MODES = ("float32", "fast", "float64")
 SCALE = 10.0
 SEED = 1
+#: pixels per lattice cell of the frequency sweep
+SWEEP_PIXELS_PER_CELL = (2, 8, 32, 128, 512)
 
 
 @dataclass
@@ -204,9 +218,56 @@ def build_latency():
     return runs[0], runs[1]
 
 
+def _fastnoise2(size, enabled):
+    """The FastNoise2 driver for size x size fills, or None (with a printed note)."""
+    if not enabled:
+        return None
+    path = peers.fastnoise2_path()
+    if path is None:
+        print(
+            f"note: FastNoise2 skipped: no driver at ${peers.FASTNOISE2_ENV} or "
+            f"{peers.FASTNOISE2_DEFAULT} (from the repository root)",
+            flush=True,
+        )
+        return None
+    return peers.FastNoise2(path, size)
+
+
+def _peer_threads(threads_peer):
+    """The peer thread counts timed: 1 and ``threads_peer``."""
+    return sorted({1, threads_peer})
+
+
+def _contenders(workload, shape, scale, thread_counts, fn2):
+    """{(peer, threads): fn} of every available peer computing ``workload`` at ``scale``."""
+    out = {}
+    for peer_name, fn in peers.available_peers().get(workload, {}).items():
+        for threads in thread_counts:
+            if fn.max_threads is None or threads <= fn.max_threads:
+                out[peer_name, threads] = partial(
+                    fn, shape, scale=scale, seed=SEED, threads=threads
+                )
+    if fn2 is not None:
+        case = peers.fastnoise2_case(workload, scale)
+        label = "FastNoise2"
+        if case is None and workload == "cellular_f1":  # the driver's cellular: 64 cells only
+            case, label = peers.FASTNOISE2_CASES[workload][64], "FastNoise2 (64 cells)"
+        if case is not None:
+            for threads in thread_counts:
+                out[label, threads] = fn2.timer(case, threads)
+    return out
+
+
 def run(args):
     shape = (args.size, args.size)
     n = args.size * args.size
+    machine = _machine()
+    print(machine["header"], flush=True)
+    fn2 = _fastnoise2(args.size, not args.no_peers)
+    if fn2 is not None:
+        machine["header"] += f"; FastNoise2 1.1.1 driver ({fn2.simd})"
+        print(f"FastNoise2 driver: {peers.fastnoise2_path()} ({fn2.simd})", flush=True)
+    thread_counts = _peer_threads(args.threads_peer)
     x, _ = tl.coords()
     roof = _time_render(x * 0 + 1, shape, "float32", args.repeats)
     rows = []
@@ -218,15 +279,10 @@ def run(args):
         # machine (timing.alternating_medians)
         contenders = {}
         if w.peer and not args.no_peers:
-            for peer_name, fn in peers.available_peers().get(w.peer, {}).items():
-                for threads in (1, 2):
-                    if fn.max_threads is None or threads <= fn.max_threads:
-                        contenders[f"{peer_name} ({threads}t)"] = lambda fn=fn, t=threads: fn(
-                            shape, scale=SCALE, seed=SEED, threads=t
-                        )
+            contenders = _contenders(w.peer, shape, SCALE, thread_counts, fn2)
         ours = {"texlib": lambda w=w: w.field.render(shape, precision=MODES[0])}
         medians = alternating_medians(
-            [ours] + [{label: fn} for label, fn in contenders.items()], repeats=args.repeats
+            [ours] + [{key: fn} for key, fn in contenders.items()], repeats=args.repeats
         )
         for mode in MODES:
             if mode == MODES[0]:
@@ -248,21 +304,79 @@ def run(args):
                 f"max err {max_err:.2e}  rms {rms_err:.2e}",
                 flush=True,
             )
-        for label in contenders:
-            entry["peers"][label] = msamples_per_s(n, medians[label])
-            print(f"{'':16s} {label} {entry['peers'][label]:9.1f} Ms/s", flush=True)
+        for peer_name, threads in contenders:
+            msps = msamples_per_s(n, medians[peer_name, threads])
+            entry["peers"].setdefault(peer_name, {})[str(threads)] = msps
+            print(f"{'':16s} {peer_name} ({threads}t) {msps:9.1f} Ms/s", flush=True)
         rows.append(entry)
+    sweep = None
+    if not args.no_sweep:
+        sweep = frequency_sweep(args.size, args.repeats, args.threads_peer, fn2, args.no_peers)
+    if fn2 is not None:
+        fn2.close()
     latency = None if args.no_build_latency else build_latency()
-    wants_voronoi = not args.only or any("voronoi" in name for name in args.only)
+    wants_voronoi = not args.quick and (
+        not args.only or any("voronoi" in name for name in args.only)
+    )
     return {
         "size": args.size,
+        "threads_peer": args.threads_peer,
+        "tile": min(args.tile, args.size),
         "roof": msamples_per_s(n, roof),
         "rows": rows,
+        "sweep": sweep,
         "latency": latency,
-        "machine": _machine(),
+        "machine": machine,
         "voronoi": voronoi_study(shape, args.repeats) if wants_voronoi else None,
-        "sections": {} if args.only else other_sections(args.repeats),
+        "sections": {} if args.only or args.quick else other_sections(args.repeats),
     }
+
+
+def frequency_sweep(size, repeats, threads, fn2, no_peers=False):
+    """Perlin 2D and fBm-8 2D at SWEEP_PIXELS_PER_CELL pixels per cell: texlib (all cores)
+    against every peer at ``threads`` threads (fewer where a peer allows fewer), taking
+    turns; FastNoise2 only where one of its fixed frequencies is the sweep's."""
+    shape = (size, size)
+    n = size * size
+    oct_kw = {"octaves": peers.OCTAVES, "lacunarity": peers.LACUNARITY, "gain": peers.GAIN}
+    fields = {
+        "perlin 2D": ("perlin2d", lambda s: tl.perlin(scale=s, seed=SEED)),
+        "fbm-8 2D": ("fbm2d", lambda s: tl.fbm(tl.perlin(scale=s, seed=SEED), **oct_kw)),
+    }
+    out = []
+    for name, (workload, make) in fields.items():
+        for ppc in SWEEP_PIXELS_PER_CELL:
+            scale = size / ppc
+            field = make(scale)
+            groups = [{"texlib": lambda f=field: f.render(shape)}]
+            if not no_peers:
+                # each peer at ``threads`` threads, or at the most it allows (FastNoise Lite: 1)
+                best_threads = {}
+                found = _contenders(workload, shape, scale, sorted({1, threads}), fn2)
+                for peer_name, t in found:
+                    best_threads[peer_name] = max(t, best_threads.get(peer_name, 0))
+                for peer_name, t in best_threads.items():
+                    groups.append({f"{peer_name} ({t}t)": found[peer_name, t]})
+            medians = alternating_medians(groups, repeats=repeats)
+            msps = {label: msamples_per_s(n, secs) for label, secs in medians.items()}
+            ours = msps.pop("texlib")
+            best = max(msps, key=msps.get) if msps else None
+            row = {
+                "workload": name,
+                "pixels_per_cell": ppc,
+                "cells": scale,
+                "texlib": ours,
+                "peers": msps,
+                "fastest": best,
+            }
+            out.append(row)
+            vs = (
+                f"  fastest peer {best} {msps[best]:8.1f}  ratio {ours / msps[best]:5.2f}"
+                if best
+                else ""
+            )
+            print(f"sweep {name:9s} {ppc:4d} px/cell  texlib {ours:8.1f} Ms/s{vs}", flush=True)
+    return out
 
 
 def _ring2_needed(d, px, py, jitter):
@@ -324,20 +438,38 @@ def other_sections(repeats):
 
 
 def _machine():
+    """The machine facts every result table is labelled with."""
     from texlib._runtime.context import runtime
 
     facts = runtime().facts
-    return (
-        f"{cpu_model()}, {os.cpu_count()} cores; {facts.platform} / {facts.name} ({facts.version})"
+    isa = vector_isa()
+    header = (
+        f"CPU {cpu_model()}, {os.cpu_count()} cores, vector ISA {isa} (/proc/cpuinfo); "
+        f"texlib vector width {facts.vector_width} float / {facts.vector_width_double} double "
+        f"pixels per work-item; {facts.platform} / {facts.name} ({facts.version}); "
+        f"peers {peers._versions()}"
     )
+    return {
+        "cpu": cpu_model(),
+        "cores": os.cpu_count(),
+        "isa": isa,
+        "vector_width": facts.vector_width,
+        "vector_width_double": facts.vector_width_double,
+        "opencl": f"{facts.platform} / {facts.name} ({facts.version})",
+        "header": header,
+    }
 
 
 def markdown(result):
     """The results as Markdown tables."""
     size = result["size"]
+    tp = result.get("threads_peer", 2)
     lines = [
-        f"Measured on {result['machine']}; {size}x{size} float32 renders end to end into a new "
-        "NumPy array (median), error vs the float64 reference on a 512x512 tile of the grid.",
+        f"Measured on {result['machine']['header']}.",
+        "",
+        f"{size}x{size} float32 renders end to end into a new "
+        "NumPy array (median), error vs the float64 reference on a "
+        f"{result.get('tile', 512)}x{result.get('tile', 512)} tile of the grid.",
         "",
         "| workload | mode | Msamples/s (new array) | Msamples/s (into out=) | max error "
         "| RMS error |",
@@ -353,18 +485,50 @@ def markdown(result):
     peer_rows = [r for r in result["rows"] if r["peers"]]
     if peer_rows:
         lines += [
-            "Peers in the same run (each returns a new array, like texlib's first column):",
+            "Peers in the same run, texlib on all cores (each returns a new array, like "
+            "texlib's first column, except FastNoise2, which fills a reused buffer and times "
+            "itself):",
             "",
-            "| workload | texlib float32 | peer | peer Msamples/s | texlib / peer |",
-            "|---|---:|---|---:|---:|",
+            f"| workload | texlib float32 | peer | peer {tp}t Msamples/s | texlib / peer {tp}t "
+            "| peer 1t Msamples/s | texlib / peer 1t |",
+            "|---|---:|---|---:|---:|---:|---:|",
         ]
+
+        def cells(ours, theirs):
+            return ("-", "-") if theirs is None else (f"{theirs:.0f}", f"{ours / theirs:.2f}")
+
         for row in peer_rows:
             ours = row["modes"]["float32"]["msps"]
-            for name, theirs in row["peers"].items():
+            for name, by_threads in row["peers"].items():
+                many = cells(ours, by_threads.get(str(tp)))
+                one = cells(ours, by_threads.get("1"))
                 lines.append(
-                    f"| {row['workload']} | {ours:.0f} | {name} | {theirs:.0f} | "
-                    f"{ours / theirs:.2f} |"
+                    f"| {row['workload']} | {ours:.0f} | {name} | {many[0]} | {many[1]} | "
+                    f"{one[0]} | {one[1]} |"
                 )
+        lines.append("")
+    if result.get("sweep"):
+        lines += [
+            f"Frequency sweep ({size}x{size}, texlib float32 on all cores, each peer on {tp} "
+            "threads or its maximum; FastNoise2 only where its fixed 10 or 64 cells across "
+            "is the sweep's frequency):",
+            "",
+            "| workload | pixels per cell | texlib Msamples/s | fastest peer | its Msamples/s "
+            "| texlib / fastest | all peers |",
+            "|---|---:|---:|---|---:|---:|---|",
+        ]
+        for row in result["sweep"]:
+            best = row["fastest"]
+            others = ", ".join(f"{k} {v:.0f}" for k, v in row["peers"].items())
+            if best:
+                theirs = row["peers"][best]
+                tail = f"{best} | {theirs:.0f} | {row['texlib'] / theirs:.2f}"
+            else:
+                tail = "- | - | -"
+            lines.append(
+                f"| {row['workload']} | {row['pixels_per_cell']} | {row['texlib']:.0f} | "
+                f"{tail} | {others} |"
+            )
         lines.append("")
     for title, table in result.get("sections", {}).items():
         lines += ["", f"### {title}", "", table.rstrip(), ""]
@@ -411,7 +575,11 @@ def plot(result, path):
     for ax, row in zip(axes.flat, rows, strict=False):
         for mode, m in row["modes"].items():
             ax.scatter(max(m["max_err"], 1e-17), m["msps"], label=mode)
-        for name, theirs in row["peers"].items():
+        for name, by_threads in row["peers"].items():
+            threads = str(result.get("threads_peer", 2))
+            theirs = by_threads.get(threads) or by_threads.get("1")
+            if theirs is None:
+                continue
             ax.axhline(theirs, ls=":", lw=1, color="grey")
             ax.annotate(name, (1e-16, theirs), fontsize=6, color="grey")
         ax.set_xscale("log")
@@ -436,8 +604,24 @@ def main(argv=None):
     parser.add_argument("--no-peers", action="store_true")
     parser.add_argument("--no-plot", action="store_true")
     parser.add_argument("--no-build-latency", action="store_true")
+    parser.add_argument(
+        "--threads-peer",
+        type=int,
+        default=2,
+        help="peer threads of the headline comparison (default 2; 1 thread is also timed)",
+    )
+    parser.add_argument("--no-sweep", action="store_true", help="skip the frequency sweep")
+    parser.add_argument(
+        "--quick",
+        action="store_true",
+        help="512x512, 3 repeats, 64x64 error tile; no build latency, Voronoi study, "
+        "filter/raster sections",
+    )
     parser.add_argument("--out", default=str(HERE / "results"))
     args = parser.parse_args(argv)
+    if args.quick:
+        args.size, args.repeats, args.tile = 512, 3, 64
+        args.no_build_latency = True
     result = run(args)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -43,7 +43,9 @@ def alternating_medians(
     call). Taking turns lets two libraries' ratio see the same machine: this shared VM
     drifts up to 2x within a minute, so timing one library's block after the other's
     measured the same code at 0.40x and 0.81x of its peer in two runs. ``warmup``: call
-    every function once first (builds, caches, thread pools), unless the caller has.
+    every function once first (builds, caches, thread pools), unless the caller has. A
+    function with a true attribute ``self_timed`` returns its own duration in seconds
+    (a peer that times itself in another process), which is used instead of the wall time.
     """
     if repeats < 1 or block < 1:
         raise ValueError("repeats and block must be >= 1")
@@ -57,8 +59,10 @@ def alternating_medians(
             for _ in range(block):
                 for label, fn in group.items():
                     t0 = time.perf_counter()
-                    fn()
-                    times[label].append(time.perf_counter() - t0)
+                    got = fn()
+                    elapsed = time.perf_counter() - t0
+                    # a self-timed function (a peer timed in its own process) returns seconds
+                    times[label].append(got if getattr(fn, "self_timed", False) else elapsed)
     return {label: statistics.median(t) for label, t in times.items()}
 
 
@@ -79,3 +83,34 @@ def cpu_model() -> str:
     except (OSError, StopIteration):
         pass
     return cpu
+
+
+def cpu_flags() -> set[str]:
+    """The CPU's feature flags from ``/proc/cpuinfo`` (empty where there is none)."""
+    try:
+        with open("/proc/cpuinfo") as info:
+            return set(
+                next(line for line in info if line.startswith("flags")).split(":", 1)[1].split()
+            )
+    except (OSError, StopIteration):
+        return set()
+
+
+def vector_isa(flags: set[str] | None = None) -> str:
+    """The widest x86 vector ISA the CPU reports (``AVX-512``, ``AVX2``, ``AVX``, ``SSE4.2``,
+    ...), from ``/proc/cpuinfo``'s flags; the machine name elsewhere."""
+    flags = cpu_flags() if flags is None else flags
+    for flag, name in (
+        ("avx512f", "AVX-512"),
+        ("avx2", "AVX2"),
+        ("avx", "AVX"),
+        ("sse4_2", "SSE4.2"),
+        ("sse2", "SSE2"),
+        ("asimd", "NEON"),
+    ):
+        if flag in flags:
+            if name == "AVX-512":
+                extras = [f for f in ("avx512vl", "avx512bw", "avx512dq") if f in flags]
+                return name + (f" ({', '.join(extras)})" if extras else "")
+            return name + (" + FMA" if name == "AVX2" and "fma" in flags else "")
+    return platform.machine() or "?"
