@@ -30,6 +30,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from .errors import ArgumentTypeError
+
 if TYPE_CHECKING:
     from ._runtime.context import Runtime
     from .graph.field import Field
@@ -138,9 +140,10 @@ class PanelRecord:
 
 
 def _typed(value: Any, kind: type | tuple[type, ...]) -> Any:
-    """``value`` if it is a ``kind`` (not a bool), else raise TypeError."""
+    """``value`` if it is a ``kind`` (not a bool), else raise ArgumentTypeError (a TypeError:
+    the manifest's reader takes a record of the wrong shape as absent)."""
     if isinstance(value, bool) or not isinstance(value, kind):
-        raise TypeError(f"expected {kind}, got {type(value).__name__}")
+        raise ArgumentTypeError(f"expected {kind}, got {type(value).__name__}")
     return value
 
 
