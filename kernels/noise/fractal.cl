@@ -151,75 +151,215 @@ TL_INLINE void tl_ridged_step_d(realv *prev, realv *dprev, realv *dacc, realv n,
 // pixel's footprint keeps: w_k = exp(-c f_k^2), f_k the footprint in octave k's cells (the
 // pixel's side times the lattice's stretch times freq_k), a Gaussian filter's response to
 // noise of unit cell size (c and the measurements: docs/texturing.md, "Band-limited
-// fractals"). An fBm octave is w_k n_k. Turbulence and ridged octaves take the mean of |n|
-// over the pixel instead of |n| at its centre, in a Gaussian model: over the footprint the
-// octave is X ~ N(m, s^2) with m = w n (the part the pixel keeps) and
-//   s^2 = w^2 |grad n|^2 f^2 / 12 + (1 - w)^2 var,
-// the first term a linear ramp across a square pixel (what dominates while the pixel is
-// small against a cell), the second the variance of the detail the filter removed, which
-// takes over as the footprint grows; the (1 - w)^2 blend was chosen by the measurements
-// (a (1 - w^2) share counts the ramp twice and doubles the error at a pixel per cell), and
-//   E|X| = s sqrt(2/pi) exp(-u^2) + m erf(u),  u = m / (s sqrt 2),
-// erf by Abramowitz and Stegun 7.1.26 (|error| < 1.5e-7), sharing the exponential. As the
-// footprint grows E|X| tends to s sqrt(2/pi) = E|n| (var is chosen so: pi/2 E|n|^2), so the
-// octaves fade to their mean, not to 0. Octaves whose weight is below TL_AA_CUTOFF in every
-// lane are not evaluated: their term is m = 0, E|X| = E|n|.
+// fractals"). An fBm octave is w_k n_k.
+//
+// Turbulence and ridged octaves take the mean of |n| over the pixel instead of |n| at its
+// centre, in a Gaussian model: over the footprint the octave is X ~ N(m, s^2) with m = w n
+// (the part the pixel keeps) and
+//   s^2 = alpha w^2 G f^2 / 12 + (1 - w)^2 var,
+// the first term a linear ramp of squared slope G across a square pixel (what dominates while
+// the pixel is small against a cell), the second the variance of the detail the filter
+// removed, which takes over as the footprint grows; var = pi/2 E|n|^2, so that the octave
+// fades to the base's mean E|n|, not to 0. G is the octave's own |grad n|^2 (the analytic
+// gradient) where it tells the most, for weights in [0.25, 0.99); kept more (a pixel under
+// 1/8 of a cell: a small spread) or less (mostly the detail's variance), the octave takes the
+// base's mean E|grad n|^2 instead, which costs no gradient (measured: the same errors). Then
+//   E|X| = |m| + s g(|m| / s),   g(t) = E|Z + t| - t for Z ~ N(0, 1) (= 2 phi(t) - 2 t Q(t)),
+// with g taken as g0 (1 - t / (3 g0))^3 for t < 3 g0 and 0 beyond, g0 = g(0) = sqrt(2/pi):
+// the same value and slope at 0 (g'(0) = -1), within 0.013 of g everywhere (at most 1.3% of s
+// off E|X|), and no exponential, erf or division (the measured errors are those of the exact
+// erf form). Ridged sums also need the pixel's spread of |n|, Var|X| = m^2 + s^2 - E|X|^2.
+//
+// Octaves whose weight is below a cutoff are not evaluated: fBm's below 0.1 (a footprint over
+// 1.8 cells), whose term is then 0 (an octave that weak changed its errors by 0.3%); the
+// nonlinear sums' below 0.25 (a footprint over 1.5 cells), whose term is then the model's mean
+// over the pixels (tl_aa_faded: it changed no error). Where every lane keeps
+// an octave whole (w >= TL_AA_KEEP: a footprint under 1/25 of a cell, and every octave of a
+// sample at a point, whose footprint is 0) it is the point sum's own step, the same bits.
+// With a footprint that is the same in every pixel (no warp), the weights are scalars, the
+// octaves past the last one a pixel can show are counted before the loop (tl_aa_octaves), and
+// after it only their amplitudes (and means) are added, with no noise, seed or offset.
 
-#define TL_AA_CUTOFF ((real_t)1e-3)
+#define TL_AA_KEEP ((real_t)0.999)
+#define _TL_AA_G0 ((real_t)0.797884560802865356)        // sqrt(2/pi)
+#define _TL_AA_INV_3G0 ((real_t)0.417771379105166309)   // 1 / (3 sqrt(2/pi))
+// max(a, b) and min(a, b) as one instruction each: TL_FMAX and TL_FMIN without their NaN rule
+// (the same bits for numbers)
+#define _TL_AA_MAX(a, b) ((a) > (b) ? (a) : (b))
+#define _TL_AA_MIN(a, b) ((a) < (b) ? (a) : (b))
 
-// Weights and the Gaussian model need a few digits, not every bit: the native exponential,
-// reciprocal square root and reciprocal (float only; double keeps the exact ones).
+// exp(x) for x <= 0 and 1/sqrt(x) for x > 0 to a few parts in 1e6 (the weights and the
+// Gaussian model need a few digits), written out: PoCL's exp, native_exp, sqrt and rsqrt are
+// out-of-line calls, which in the octave loop also spill every live vector register. Double
+// keeps the library functions.
+//   exp: 2^y, y = x log2(e) clamped to -126, as 2^i 2^r with i = round(y) (from the bits of
+//        y + 1.5 2^23) and 2^r, r in [-1/2, 1/2], by a degree-5 polynomial fitted to a
+//        relative error of 1.9e-7; exp(0) = 1 exactly.
+//   rsqrt: the bit-shift estimate 0x5F375A86 - (bits >> 1) (Lomont, "Fast inverse square
+//        root", 2003) and one Newton step y (3/2 - x y^2 / 2): relative error 1.8e-3 (E|X|
+//        then moves by at most 1.5e-3 s, far below the model's own error); _fine: two
+//        steps, 5e-6, for the means of the octaves that are not evaluated.
 #if TL_REAL_DOUBLE
-#define _TL_AA_EXP exp
-#define _TL_AA_RSQRT rsqrt
-#define _TL_AA_RECIP(x) ((real_t)1 / (x))
+#define _tl_aa_exp exp
+#define _tl_aa_exp1 exp
+#define _tl_aa_rsqrt rsqrt
+#define _tl_aa_rsqrt1 rsqrt
+#define _tl_aa_rsqrt_fine rsqrt
+#define _tl_aa_rsqrt_fine1 rsqrt
 #else
-#define _TL_AA_EXP native_exp
-#define _TL_AA_RSQRT native_rsqrt
-#define _TL_AA_RECIP native_recip
+#define _TL_AA_DEFINE(suffix, ftype, itype, as_int, as_float, to_float)                       \
+    static inline ftype _tl_aa_exp##suffix(ftype x)                                           \
+    {                                                                                         \
+        const ftype y = _TL_AA_MAX(x * 1.44269504f, (ftype)(-126.0f));                         \
+        const itype i = as_int(y + 0x1.8p23f) - 0x4B400000;                                   \
+        const ftype r = y - to_float(i);                                                      \
+        const ftype p =                                                                       \
+            1.0f + r * (0.693147004f +                                                        \
+                        r * (0.240222424f +                                                   \
+                             r * (0.0555073358f + r * (0.00967151299f + r * 0.00132647273f))));  \
+        return p * as_float((i + 127) << 23);                                                 \
+    }                                                                                         \
+    static inline ftype _tl_aa_rsqrt##suffix(ftype x)                                         \
+    {                                                                                         \
+        const ftype y = as_float(0x5F375A86 - (as_int(x) >> 1));                              \
+        return y * (1.5f - (0.5f * x) * y * y);                                               \
+    }                                                                                         \
+    static inline ftype _tl_aa_rsqrt_fine##suffix(ftype x)                                    \
+    {                                                                                         \
+        const ftype y = _tl_aa_rsqrt##suffix(x);                                              \
+        return y * (1.5f - (0.5f * x) * y * y);                                               \
+    }
+#define _TL_AS_INTV(x) TL_AS(int, x)
+#define _TL_AS_FLOATV(x) TL_AS(float, x)
+#define _TL_TO_FLOATV(x) TL_CONVERT(float, x)
+_TL_AA_DEFINE(, floatv, intv, _TL_AS_INTV, _TL_AS_FLOATV, _TL_TO_FLOATV)
+#if TL_W > 1
+_TL_AA_DEFINE(1, float, int, as_int, as_float, (float))
+#else
+#define _tl_aa_exp1 _tl_aa_exp
+#define _tl_aa_rsqrt1 _tl_aa_rsqrt
+#define _tl_aa_rsqrt_fine1 _tl_aa_rsqrt_fine
+#endif
 #endif
 
-TL_INLINE realv tl_aa_weight(realv footprint, real_t c)
+// The weight of an octave whose cells the footprint spans fp times (per lane, and for a
+// footprint shared by every pixel).
+TL_INLINE realv tl_aa_weight(realv fp, real_t c)
 {
-    return _TL_AA_EXP(-c * footprint * footprint);
+    return _tl_aa_exp(-c * fp * fp);
 }
 
-// 1 when some lane's weight is worth evaluating the octave for (a reduction of the lanes'
-// mask where the compiler has one: any() is an out-of-line call in PoCL).
-TL_INLINE int tl_aa_needed(realv w)
+TL_INLINE real_t tl_aa_weight1(real_t fp, real_t c)
 {
+    return _tl_aa_exp1(-c * fp * fp);
+}
+
+// 1 when some lane's weight is worth evaluating the octave for, and when some lane does not
+// keep it whole (reductions of the lanes' masks where the compiler has one: any() is an
+// out-of-line call in PoCL).
 #if TL_W == 1
-    return w >= TL_AA_CUTOFF;
+#define _TL_AA_ANY(m) (m)
 #elif defined(__has_builtin) && __has_builtin(__builtin_reduce_or)
-    return __builtin_reduce_or(w >= TL_AA_CUTOFF) != 0;
+#define _TL_AA_ANY(m) (__builtin_reduce_or(m) != 0)
 #else
-    return any(w >= TL_AA_CUTOFF);
+#define _TL_AA_ANY(m) any(m)
 #endif
+
+TL_INLINE int tl_aa_needed(realv w, real_t cutoff)
+{
+    return _TL_AA_ANY(w >= cutoff);
 }
 
-// The mean of |n| over a pixel (the Gaussian model above); grad2 = |grad n|^2 in the
-// octave's cells, footprint in its cells, var the base's.
-TL_INLINE realv tl_aa_abs(realv n, realv grad2, realv footprint, realv w, real_t var)
+TL_INLINE int tl_aa_partial(realv w)
 {
-    const realv m = w * n, w2 = w * w;
-    const realv lost = (real_t)1 - w;
-    const realv s2 = w2 * grad2 * footprint * footprint * (real_t)(1.0 / 12.0) + lost * lost * var;
-    const realv s2_safe = TL_FMAX(s2, (realv)((real_t)1e-30));
-    const realv inverse_s = _TL_AA_RSQRT(s2_safe), s = s2_safe * inverse_s;
-    const realv u = TL_FABS(m) * inverse_s * (real_t)0.707106781186547524;
-    const realv e = _TL_AA_EXP(-u * u);
-    const realv t = _TL_AA_RECIP((real_t)1 + (real_t)0.3275911 * u);
-    const realv poly =
-        t * ((real_t)0.254829592 +
-             t * ((real_t)-0.284496736 +
-                  t * ((real_t)1.421413741 + t * ((real_t)-1.453152027 + t * (real_t)1.061405429))));
-    const realv erf_u = (real_t)1 - poly * e;  // erf(|u|)
-    return s * ((real_t)0.797884560802865356 * e) + TL_FABS(m) * erf_u;
+    return _TL_AA_ANY(w < TL_AA_KEEP);
+}
+
+// A footprint shared by every pixel: the octaves before the first whose weight is below the
+// cutoff, for footprints that grow with the octave (lacunarity > 1); otherwise all of them.
+// fp: octave 0's footprint in its cells.
+TL_INLINE int tl_aa_octaves(real_t fp, coord_t lacunarity, real_t c, int octaves,
+                            real_t cutoff)
+{
+    if (!(lacunarity > (coord_t)1))
+        return octaves;
+    int k = 0;
+    for (real_t f = fp; k < octaves && tl_aa_weight1(f, c) >= cutoff; f *= (real_t)lacunarity)
+        ++k;
+    return k;
+}
+
+// s^2 of the model above for an octave of weight w, footprint fp (in its cells) and squared
+// gradient grad2 (per its cells); alpha and the base's var from the host.
+TL_INLINE realv tl_aa_spread2(realv w, realv fp, realv grad2, real_t alpha, real_t var)
+{
+    const realv wf = w * fp, lost = (real_t)1 - w;
+    return (alpha * (real_t)(1.0 / 12.0)) * (wf * wf) * grad2 + (lost * lost) * var;
+}
+
+TL_INLINE real_t tl_aa_spread2_1(real_t w, real_t fp, real_t grad2, real_t alpha, real_t var)
+{
+    const real_t wf = w * fp, lost = (real_t)1 - w;
+    return (alpha * (real_t)(1.0 / 12.0)) * (wf * wf) * grad2 + (lost * lost) * var;
+}
+
+// E|X| for X ~ N(m, s2), and Var|X| into *spread.
+TL_INLINE realv tl_aa_abs(realv m, realv s2, realv *spread)
+{
+    const realv s2_safe = _TL_AA_MAX(s2, (realv)((real_t)1e-30));
+    const realv inverse_s = _tl_aa_rsqrt(s2_safe);
+    const realv am = TL_FABS(m);
+    const realv u = _TL_AA_MAX((real_t)1 - am * inverse_s * _TL_AA_INV_3G0, (realv)((real_t)0));
+    const realv e = am + s2_safe * inverse_s * (_TL_AA_G0 * (u * u * u));
+    *spread = _TL_AA_MAX(m * m + s2 - e * e, (realv)((real_t)0));
+    return e;
+}
+
+// The same for an s2 shared by every lane (the mean ramp of a footprint the same in every
+// pixel): one scalar reciprocal square root.
+TL_INLINE realv tl_aa_abs1(realv m, real_t s2, realv *spread)
+{
+    const real_t s2_safe = _TL_AA_MAX(s2, (real_t)1e-30);
+    const real_t inverse_s = _tl_aa_rsqrt1(s2_safe), s = s2_safe * inverse_s;
+    const realv am = TL_FABS(m);
+    const realv u = _TL_AA_MAX((real_t)1 - am * (inverse_s * _TL_AA_INV_3G0), (realv)((real_t)0));
+    const realv e = am + (s * _TL_AA_G0) * (u * u * u);
+    *spread = _TL_AA_MAX(m * m + s2 - e * e, (realv)((real_t)0));
+    return e;
+}
+
+// An octave filtered away (weight below the cutoff), not evaluated: the pixels' mean of
+// the model's E|X|. Over the pixels m = w n is N(0, w^2 var), so X is N(0, w^2 var + s^2)
+// and its mean |X| is g0 sqrt(w^2 var + s^2) (s^2 with the base's mean ramp grad2), which
+// tends to g0 sqrt(var) = E|n| as the footprint grows; its spread over the pixel is that of
+// m = 0, s^2 (1 - g0^2). Per lane, and for a footprint the same in every pixel.
+TL_INLINE realv tl_aa_faded(realv w, realv fp, real_t grad2, real_t alpha, real_t var,
+                            realv *spread)
+{
+    const realv s2 = tl_aa_spread2(w, fp, (realv)(grad2), alpha, var);
+    const realv total = w * w * var + s2;
+    *spread = s2 * ((real_t)1 - _TL_AA_G0 * _TL_AA_G0);
+    return _TL_AA_G0 * total * _tl_aa_rsqrt_fine(total);
+}
+
+TL_INLINE real_t tl_aa_faded1(real_t w, real_t fp, real_t grad2, real_t alpha, real_t var,
+                              real_t *spread)
+{
+    const real_t s2 = tl_aa_spread2_1(w, fp, grad2, alpha, var);
+    const real_t total = w * w * var + s2;
+    *spread = s2 * ((real_t)1 - _TL_AA_G0 * _TL_AA_G0);
+    return _TL_AA_G0 * total * _tl_aa_rsqrt_fine1(total);
 }
 
 TL_INLINE void tl_fbm_step_aa(realv *acc, realv n, real_t amp, realv w)
 {
     *acc += amp * (w * n);
+}
+
+// With a footprint shared by every pixel: the amplitude times the octave's weight, a scalar.
+TL_INLINE void tl_fbm_step_aa1(realv *acc, realv n, real_t amp, real_t w)
+{
+    *acc += (amp * w) * n;
 }
 
 // a: the octave's filtered |n| (tl_aa_abs)
@@ -228,11 +368,91 @@ TL_INLINE void tl_turbulence_step_aa(realv *acc, realv a, real_t amp)
     *acc += amp * a;
 }
 
-TL_INLINE void tl_ridged_step_aa(realv *acc, realv *prev, realv a, real_t amp, int k)
+// A band-limited ridged sum carries, instead of the previous octave's r, the pixel's mean of
+// the next octave's weighting, W = E clamp(2 r, 0, 1) (1 before octave 0): over the pixel r
+// is taken as N(r, v) with v = W_r^2 Var|X| (the spread of its octave's |n| through its own
+// weighting W_r), and then, with y = 1 - 2 r ~ N(mu, tau^2), mu = 1 - 2 r, tau = 2 sqrt(v),
+//   E min(2 r, 1) = 1 - E max(Y, 0) = min(2 r, 1) - tau g(|mu| / tau) / 2
+// (E max(Y, 0) = (mu + E|Y|) / 2; g as above; r >= 0, so the clamp at 0 does not bind): below
+// min(2 r, 1), the weighting being concave there (Jensen's inequality). The weighting of the
+// means alone overestimated ridged sums: docs/texturing.md. One vector of state per row, as
+// the point sum's prev (the spread of W itself, where 2 r < 1, is left out: measured, it
+// changes the errors by 2%).
+TL_INLINE realv tl_aa_clamp_mean(realv r, realv v)
 {
-    realv s = (real_t)1 - a;
-    if (k > 0)
-        s *= TL_FMIN(TL_FMAX((real_t)2 * *prev, (realv)0), (realv)((real_t)1));
-    *prev = s;
-    *acc += amp * s;
+    const realv two_r = (real_t)2 * r, mu = (real_t)1 - two_r;
+    const realv clamped = _TL_AA_MIN(_TL_AA_MAX(two_r, (realv)0), (realv)((real_t)1));
+    // tau g(|mu| / tau) / 2 = sqrt(v) g0 u^3 with u = 1 - |mu| / (6 g0 sqrt(v)): 0 at v = 0,
+    // where the weighting is the point sum's, bit for bit
+    const realv inverse_root = _tl_aa_rsqrt(_TL_AA_MAX(v, (realv)((real_t)1e-30)));
+    const realv t = TL_FABS(mu) * inverse_root * ((real_t)0.5 * _TL_AA_INV_3G0);
+    const realv u = _TL_AA_MAX((real_t)1 - t, (realv)((real_t)0));
+    return clamped - (v * inverse_root) * (_TL_AA_G0 * (u * u * u));
+}
+
+// The same for a v shared by every lane.
+TL_INLINE realv tl_aa_clamp_mean1(realv r, real_t v)
+{
+    const realv two_r = (real_t)2 * r, mu = (real_t)1 - two_r;
+    const realv clamped = _TL_AA_MIN(_TL_AA_MAX(two_r, (realv)0), (realv)((real_t)1));
+    const real_t inverse_root = _tl_aa_rsqrt1(_TL_AA_MAX(v, (real_t)1e-30));
+    const realv t = TL_FABS(mu) * (inverse_root * ((real_t)0.5 * _TL_AA_INV_3G0));
+    const realv u = _TL_AA_MAX((real_t)1 - t, (realv)((real_t)0));
+    return clamped - (v * inverse_root * _TL_AA_G0) * (u * u * u);
+}
+
+// a: the octave's mean |n| over the pixel, spread: its Var|X| (tl_aa_abs); weight: W above.
+TL_INLINE void tl_ridged_step_aa(realv *acc, realv *weight, realv a, realv spread, real_t amp)
+{
+    const realv r = ((real_t)1 - a) * *weight;
+    *acc += amp * r;
+    *weight = tl_aa_clamp_mean(r, *weight * *weight * spread);
+}
+
+// An octave every lane keeps whole: the point sum's step, the same bits (its r has no spread).
+TL_INLINE void tl_ridged_step_kept(realv *acc, realv *weight, realv n, real_t amp)
+{
+    const realv r = ((real_t)1 - TL_FABS(n)) * *weight;
+    *acc += amp * r;
+    *weight = TL_FMIN(TL_FMAX((real_t)2 * r, (realv)0), (realv)((real_t)1));
+}
+
+// An octave kept nearly whole (w >= 0.99, the base's mean ramp: a pixel under 1/8 of a cell):
+// the next weighting is the clamp of r itself, its spread too small to count (measured: the
+// same errors).
+TL_INLINE void tl_ridged_step_sharp(realv *acc, realv *weight, realv a, real_t amp)
+{
+    const realv r = ((real_t)1 - a) * *weight;
+    *acc += amp * r;
+    *weight = _TL_AA_MIN(_TL_AA_MAX((real_t)2 * r, (realv)0), (realv)((real_t)1));
+}
+
+// An octave filtered away in every pixel (a footprint the same in every pixel): a and its
+// spread are scalars, and so is the spread of r taken (W near 1 there: r sits near its steady
+// state (1 - E|n|) > 1/2; measured, the same errors).
+TL_INLINE void tl_ridged_step_faded(realv *acc, realv *weight, real_t a, real_t spread,
+                                    real_t amp)
+{
+    const realv r = ((real_t)1 - a) * *weight;
+    *acc += amp * r;
+    *weight = tl_aa_clamp_mean1(r, spread);
+}
+
+// The same per lane (an octave filtered away in every lane of a warped footprint).
+TL_INLINE void tl_ridged_step_faded_lanes(realv *acc, realv *weight, realv a, realv spread,
+                                          real_t amp)
+{
+    const realv r = ((real_t)1 - a) * *weight;
+    *acc += amp * r;
+    *weight = tl_aa_clamp_mean(r, spread);
+}
+
+// Octaves past the last one a pixel can show (a footprint shared by every pixel): no seeds
+// or offsets; their amplitudes join the norm (and the nonlinear sums add their means).
+TL_INLINE void tl_octave_skip(tl_octave_t *o, real_t gain, coord_t lacunarity)
+{
+    o->norm += o->amp;
+    o->amp *= gain;
+    o->freq *= lacunarity;
+    o->k += 1;
 }

@@ -205,10 +205,12 @@ TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t p
 // 1 - w), so by the product rule
 //   dn/df_a = sum_c W_c g_c[a] + w_a' * (the same blend over the other axes of the corner
 //             differences along a),
-// with w' = 30 f^2 (1 - f)^2 the quintic fade's derivative. The gradient coefficients g_c[a]
-// are the corner term at unit fractions (_tl_grad2(h, 1, 0) is g_c[x]), so they come from the
-// same tables and select forms as the value. Every lane takes the per-lane path: derivatives
-// are asked for by normal maps, not by the hot loops the one-cell paths serve.
+// with w' = 30 f^2 (1 - f)^2 the quintic fade's derivative. The 2D noise takes each corner's
+// gradient g_c as its two coefficients (_tl_grad2_coeffs) and its term as g_c[x] fx + g_c[y]
+// fy, the same bits as _tl_grad2 (a product by +-1 or 0 is exact, and -(sqrt2 f) is
+// (-sqrt2) f), with the value's one-cell path: lanes in one cell hash their corners once and
+// read the coefficients from the tables (band-limited turbulence and ridged sums take the
+// gradient in every octave they filter). The 3D noise takes the per-lane path.
 
 static inline realv _tl_fade5_d(realv f)
 {
@@ -216,26 +218,69 @@ static inline realv _tl_fade5_d(realv f)
     return (real_t)30 * g * g;
 }
 
+// The gradient (cx, cy) of corner hash h, g = h >> 29 as in _tl_grad2: (+-1, +-1) with the
+// signs from bits 29 and 30 of h; sqrt2 (+-1, 0) or sqrt2 (0, +-1) (bit 30) with the sign
+// from bit 29. Read from the tables by a permute where lanes permute: TL_PERMUTE (AVX-512,
+// 16 lanes), or AVX2's 8-lane permute (vpermps), which indexes the tables' first 8 entries:
+// two instructions per corner where the select form takes about 18.
+#if !defined(_TL_LOOKUP) && TL_W == 8 && !TL_REAL_DOUBLE && defined(__AVX2__) &&                \
+    defined(__has_builtin)
+#if __has_builtin(__builtin_ia32_permvarsf256)
+#define _TL_LOOKUP8(table, i) \
+    __builtin_ia32_permvarsf256(*(__constant realv *)(table), TL_AS(int, i))
+#endif
+#endif
+#if defined(_TL_LOOKUP) && !defined(_TL_LOOKUP8)
+#define _TL_LOOKUP8 _TL_LOOKUP
+#endif
+
+static inline void _tl_grad2_coeffs(uintv h, realv *cx, realv *cy)
+{
+#ifdef _TL_LOOKUP8
+    const uintv g = h >> 29;
+    *cx = _TL_LOOKUP8(_TL_G2X, g);
+    *cy = _TL_LOOKUP8(_TL_G2Y, g);
+#else
+    const rmaskv axis = TL_RMASK((h & 0x80000000u) != 0u), bit1 = TL_RMASK((h & 0x40000000u) != 0u);
+    const realv one = (realv)((real_t)1), zero = (realv)((real_t)0), r2 = (realv)_TL_R2;
+    const realv x = TL_SELECT(one, TL_SELECT(r2, zero, bit1), axis);
+    const realv y = TL_SELECT(one, TL_SELECT(zero, r2, bit1), axis);
+    *cx = _tl_flip(x, h, 29u);
+    *cy = TL_SELECT(_tl_flip(y, h, 30u), _tl_flip(y, h, 29u), axis);
+#endif
+}
+
 TL_INLINE realv tl_perlin2_d(coordv px, coordv py, uint seed, coord_t period, realv *d)
 {
     const tl_axis_t x = tl_axis(px, period, TL_PX, 0u, 1);
     const tl_axis_t y = tl_axis(py, period, TL_PY, tl_hash_mix1(seed), 1);
     const realv gx = x.f - (real_t)1, gy = y.f - (real_t)1;
-    const realv zero = (realv)((real_t)0), one = (realv)((real_t)1);
-    const uintv h[4] = {tl_hash_restv(x.h0 ^ y.h0), tl_hash_restv(x.h1 ^ y.h0),
-                        tl_hash_restv(x.h0 ^ y.h1), tl_hash_restv(x.h1 ^ y.h1)};
-    const realv v00 = _tl_grad2(h[0], x.f, y.f), v10 = _tl_grad2(h[1], gx, y.f);
-    const realv v01 = _tl_grad2(h[2], x.f, gy), v11 = _tl_grad2(h[3], gx, gy);
-    realv cx[4], cy[4];
-    for (int i = 0; i < 4; ++i) {
-        cx[i] = _tl_grad2(h[i], one, zero);
-        cy[i] = _tl_grad2(h[i], zero, one);
+    realv cx[4], cy[4];  // corner (i, j) at [i + 2j]
+    if (x.one_cell & y.one_cell) {
+        const uint g[4] = {tl_hash_rest1(x.s0 ^ y.s0) >> 29, tl_hash_rest1(x.s1 ^ y.s0) >> 29,
+                           tl_hash_rest1(x.s0 ^ y.s1) >> 29, tl_hash_rest1(x.s1 ^ y.s1) >> 29};
+        for (int i = 0; i < 4; ++i) {
+            cx[i] = (realv)(_TL_G2X[g[i]]);
+            cy[i] = (realv)(_TL_G2Y[g[i]]);
+        }
+    } else {
+        _tl_grad2_coeffs(tl_hash_restv(x.h0 ^ y.h0), &cx[0], &cy[0]);
+        _tl_grad2_coeffs(tl_hash_restv(x.h1 ^ y.h0), &cx[1], &cy[1]);
+        _tl_grad2_coeffs(tl_hash_restv(x.h0 ^ y.h1), &cx[2], &cy[2]);
+        _tl_grad2_coeffs(tl_hash_restv(x.h1 ^ y.h1), &cx[3], &cy[3]);
     }
-    d[0] = tl_lerp(tl_lerp(cx[0], cx[1], x.w), tl_lerp(cx[2], cx[3], x.w), y.w) +
-           _tl_fade5_d(x.f) * tl_lerp(v10 - v00, v11 - v01, y.w);
-    d[1] = tl_lerp(tl_lerp(cy[0], cy[1], x.w), tl_lerp(cy[2], cy[3], x.w), y.w) +
-           _tl_fade5_d(y.f) * (tl_lerp(v01, v11, x.w) - tl_lerp(v00, v10, x.w));
-    return tl_lerp(tl_lerp(v00, v10, x.w), tl_lerp(v01, v11, x.w), y.w);
+    // blended along x per row of corners first, each row's terms then dead (fewer live
+    // vectors where the fused rows of a render evaluate several noises at once)
+    const realv fx_d = _tl_fade5_d(x.f);
+    const realv v00 = cx[0] * x.f + cy[0] * y.f, v10 = cx[1] * gx + cy[1] * y.f;
+    const realv a0 = tl_lerp(v00, v10, x.w), ex0 = v10 - v00;
+    const realv gx0 = tl_lerp(cx[0], cx[1], x.w), gy0 = tl_lerp(cy[0], cy[1], x.w);
+    const realv v01 = cx[2] * x.f + cy[2] * gy, v11 = cx[3] * gx + cy[3] * gy;
+    const realv a1 = tl_lerp(v01, v11, x.w), ex1 = v11 - v01;
+    const realv gx1 = tl_lerp(cx[2], cx[3], x.w), gy1 = tl_lerp(cy[2], cy[3], x.w);
+    d[0] = tl_lerp(gx0, gx1, y.w) + fx_d * tl_lerp(ex0, ex1, y.w);
+    d[1] = tl_lerp(gy0, gy1, y.w) + _tl_fade5_d(y.f) * (a1 - a0);
+    return tl_lerp(a0, a1, y.w);
 }
 
 // Trilinear blend of eight corner values v[i + 2j + 4k].

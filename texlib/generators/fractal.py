@@ -20,16 +20,11 @@ from .lattice import Generator, jet_of
 
 __all__ = ["fbm", "ridged", "turbulence"]
 
-#: value steps (kernels/noise/fractal.cl): plain, and band-limited (weight w, mean of |n|)
+#: the point sums' steps (kernels/noise/fractal.cl; the band-limited ones: _Octave)
 _STEPS = {
     "fbm": "tl_fbm_step(&{acc}, {n}, o.amp);",
     "turbulence": "tl_turbulence_step(&{acc}, {n}, o.amp);",
     "ridged": "tl_ridged_step(&{acc}, &{prev}, {n}, o.amp, o.k);",
-}
-_STEPS_AA = {
-    "fbm": "tl_fbm_step_aa(&{acc}, {n}, o.amp, {w});",
-    "turbulence": "tl_turbulence_step_aa(&{acc}, {a}, o.amp);",
-    "ridged": "tl_ridged_step_aa(&{acc}, &{prev}, {a}, o.amp, o.k);",
 }
 
 #: E|n| of each base a band-limited sum fades its nonlinear octaves to (measured over
@@ -40,10 +35,30 @@ MEAN_ABS = {
     "tl_value2_linear": 0.3184,
     "tl_value2_cubic": 0.2510,
 }
-#: c of the octave weight exp(-c f^2) (f: the pixel's footprint in cells) per sum, chosen
-#: by the supersampling measurements of docs/texturing.md (the nonlinear sums keep more
-#: of their fine octaves: |n| is filtered over the pixel besides)
-AA_SHARPNESS = {"fbm": 0.73, "turbulence": 0.55, "ridged": 0.5}
+#: E|grad n|^2 of each base, per its cells (measured as MEAN_ABS; 3D: over its three axes,
+#: 0.943 of it along x and y), the ramp a band-limited octave with a weight outside
+#: AA_OWN_GRADIENT takes in place of its own gradient (tests/test_antialias.py checks them)
+MEAN_GRAD2 = {
+    "tl_perlin2": 1.559,
+    "tl_perlin3": 1.385,
+    "tl_value2_linear": 0.888,
+    "tl_value2_cubic": 0.519,
+}
+#: the weights of the band-limited nonlinear octaves that take their own gradient: octaves
+#: kept more (a footprint under about 1/8 of a cell) have a small spread, octaves kept less
+#: are mostly the detail's variance; both take the base's mean ramp, MEAN_GRAD2, instead
+#: (the same errors, measured; the analytic gradient costs a third of a noise)
+AA_OWN_GRADIENT = (0.25, 0.99)
+#: the weight below which an octave is not evaluated: fBm's term is then 0 (at 0.1 that
+#: changed its errors by 0.3%), the nonlinear sums' the model's mean over the pixels (at
+#: 0.25, the bottom of AA_OWN_GRADIENT, it changed no error)
+AA_CUTOFF = {"fbm": 0.1, "turbulence": AA_OWN_GRADIENT[0], "ridged": AA_OWN_GRADIENT[0]}
+#: c of the octave weight exp(-c f^2) (f: the pixel's footprint in cells) per sum, and
+#: alpha, the scale of the nonlinear sums' ramp variance (kernels/noise/fractal.cl), fitted
+#: to the 9x9 supersampling measurements of docs/texturing.md over seeds 11, 1 and 5 at 2 to
+#: 16 pixels per cell and gains 0.5 and 0.7 (checked on seeds 7 and 42)
+AA_SHARPNESS = {"fbm": 0.73, "turbulence": 0.62, "ridged": 0.57}
+AA_RAMP = {"fbm": 0.0, "turbulence": 1.15, "ridged": 1.15}
 
 
 class Fractal(Footprinted):
@@ -166,18 +181,32 @@ def emit_octave_loop(
     derivatives: bool,
 ) -> list[Val]:
     """The octave loop of ``fractal`` for every row: its value, and with ``derivatives``
-    its partials after it (a jet's channels)."""
+    its partials after it (a jet's channels).
+
+    Band-limited (``antialias``), a stretch the same in every pixel (a number: no warp,
+    :func:`~texlib.graph.derivatives.resolve_footprints`) makes every octave's footprint and
+    weight a scalar: the loop runs over the octaves a pixel can show (``tl_aa_octaves``), each
+    kept whole, filtered or skipped by one test of its weight, and a second loop adds the rest
+    of the amplitudes (and their means). Otherwise each lane has its own footprint and weight.
+    """
     base, kind, dims = fractal.base, fractal.kind, fractal.dims
     scale, lacunarity, gain, amp0 = refs.reals[:4]
     seed, octaves = refs.uints
     extra = refs.reals[4:]
-    positions, stretches = [], []
+    positions: list[list[str]] = []
+    stretches: list[Val] = []
     for r, inputs in enumerate(rows):
         em.row = r
         positions.append(base.lattice_positions(em, inputs[:dims], scale))
-        if fractal.antialias:  # cells per pixel of octave 0
-            stretch = em.as_real(inputs[dims].kind, inputs[dims].exprs[0])
-            stretches.append(em.declare("real", f"(real_t)(pixel * {scale}) * {stretch}"))
+        if fractal.antialias:
+            stretches.append(inputs[dims])
+    uniform = fractal.antialias and all(v.kind == "num" for v in stretches)
+    footprints: list[str] = []  # cells per pixel of octave 0, per lane
+    if fractal.antialias and not uniform:
+        footprints = [
+            em.declare("real", f"(real_t)(pixel * {scale}) * {em.as_real(v.kind, v.exprs[0])}")
+            for v in stretches
+        ]
     width = 1 + dims if derivatives else 1
     outs = [[em.fresh() for _ in range(width)] for _ in rows]
     em.line(f"realv {', '.join(n for row in outs for n in row)};")
@@ -185,68 +214,252 @@ def emit_octave_loop(
     period = scale if base.tileable else "(coord_t)0"
     em.line(f"    tl_octave_t o = tl_octave_first({seed}, {period}, (real_t){amp0});")
     zeros = ", ".join("(realv)((real_t)0)" for _ in range(dims))
+    nonlinear = fractal.antialias and kind != "fbm"
     for r in range(len(rows)):
-        em.line(f"    realv acc{r} = (realv)((real_t)0), prev{r} = (realv)((real_t)1);")
+        if nonlinear and kind == "ridged":  # the mean weighting of the next octave
+            em.line(f"    realv acc{r} = (realv)((real_t)0), weight{r} = (realv)((real_t)1);")
+        else:
+            em.line(f"    realv acc{r} = (realv)((real_t)0), prev{r} = (realv)((real_t)1);")
         if derivatives:
             em.line(f"    realv dacc{r}[{dims}] = {{{zeros}}}, dprev{r}[{dims}] = {{{zeros}}};")
             em.line(f"    realv rprev{r} = (realv)((real_t)1);")
     tiled = int(base.tileable)
+    bound = f"(int){octaves}"
+    c = AA_SHARPNESS[kind]
+    if uniform:
+        stretch = stretches[0].exprs[0]
+        em.line(
+            f"    const real_t f0 = (real_t)(pixel * {scale} * {stretch});  // octave 0's footprint"
+        )
+        cutoff = f"(real_t){AA_CUTOFF[kind]!r}"
+        shown = f"tl_aa_octaves(f0, {lacunarity}, (real_t){c!r}, {bound}, {cutoff})"
+        em.line(f"    const int shown = {shown};  // the octaves a pixel shows")
+        bound = "shown"
     em.line(
-        f"    for (; o.k < (int){octaves}; "
+        f"    for (; o.k < {bound}; "
         f"tl_octave_next(&o, {seed}, (real_t){gain}, {lacunarity}, {tiled})) {{"
     )
-    mean = MEAN_ABS.get(base.function, 0.0)
-    for r, pos in enumerate(positions):
-        moved = [
+    moved = [
+        [
             em.declare("coord", f"{p} * o.freq + o.{o}")
             for p, o in zip(pos, ("ox", "oy", "oz"), strict=False)
         ]
-        n, w, a = f"n{r}", "(realv)((real_t)1)", f"a{r}"
-        # nonlinear band-limited sums filter |n| by the octave's gradient (tl_aa_abs)
-        filtered = fractal.antialias and kind != "fbm"
-        if derivatives:
-            em.line(f"        realv dn{r}[{dims}] = {{{zeros}}};")
-        if fractal.antialias:
-            w = f"w{r}"
-            em.line(f"        const realv fp{r} = {stretches[r]} * (real_t)o.freq;")
-            c = AA_SHARPNESS[kind]
-            em.line(f"        realv {w} = tl_aa_weight(fp{r}, (real_t){c!r});")
-            em.line(f"        realv {n} = (realv)((real_t)0);")
-            if filtered:
-                em.line(f"        realv {a} = (realv)((real_t){mean!r});")
-            em.line(f"        if (tl_aa_needed({w})) {{")
-        else:
-            em.line(f"        realv {n};")
-            em.line("        {")
-        if filtered or derivatives:
-            value, partials = base.jet_exprs(em, moved, "o.seed", "o.period", extra)
-            em.line(f"            {n} = {value};")
-            if filtered:
-                var = math.pi / 2 * mean**2  # the Gaussian whose mean |X| is the base's
-                grad2 = " + ".join(f"{p} * {p}" for p in partials)
-                em.line(f"            {a} = tl_aa_abs({n}, {grad2}, fp{r}, {w}, (real_t){var!r});")
-            if derivatives:
-                for k, p in enumerate(partials):
-                    em.line(f"            dn{r}[{k}] = {p} * (real_t)o.freq;")
-        else:
-            em.line(f"            {n} = {base.call(moved, 'o.seed', 'o.period', extra)};")
-        if fractal.antialias:
-            em.line("        } else {")
-            em.line(f"            {w} = (realv)((real_t)0);")
-        em.line("        }")
-        if derivatives:
-            term = a if filtered else f"TL_FABS({n})"
-            em.line("        " + _DERIVATIVE_STEPS[kind].format(r=r, n=n, dims=dims, w=w, a=term))
-        steps = _STEPS_AA if fractal.antialias else _STEPS
-        step = steps[kind].format(acc=f"acc{r}", prev=f"prev{r}", n=n, w=w, a=a)
-        em.line(f"        {step}")
+        for pos in positions
+    ]
+    octave = _Octave(fractal, em, moved, extra, derivatives)
+    if not fractal.antialias:
+        octave.point()
+    elif uniform:
+        octave.uniform()
+    else:
+        octave.per_lane(footprints)
     em.line("    }")
+    if uniform:  # the octaves no pixel shows: their amplitudes, and means
+        em.line(
+            f"    for (; o.k < (int){octaves}; tl_octave_skip(&o, (real_t){gain}, {lacunarity})) {{"
+        )
+        if nonlinear:
+            octave.tail()
+        em.line("    }")
     for r, (value, *partials) in enumerate(outs):
         em.line(f"    {value} = acc{r} / o.norm;")
         for axis, out in enumerate(partials):
             em.line(f"    {out} = dacc{r}[{axis}] / o.norm * (real_t){scale};")
     em.line("}")
     return [Val("real", tuple(row)) for row in outs]
+
+
+class _Octave:
+    """The body of the octave loop (``emit_octave_loop``): each row's noise, its band-limiting
+    and its step (``kernels/noise/fractal.cl``)."""
+
+    def __init__(
+        self,
+        fractal: Fractal,
+        em: Emitter,
+        moved: Sequence[Sequence[str]],
+        extra: Sequence[str],
+        derivatives: bool,
+    ) -> None:
+        self.fractal, self.em, self.moved, self.extra = fractal, em, moved, extra
+        self.kind, self.base, self.derivatives = fractal.kind, fractal.base, derivatives
+        self.dims, self.rows = fractal.dims, range(len(moved))
+        mean = MEAN_ABS.get(self.base.function, 0.0)
+        var = math.pi / 2 * mean**2  # the Gaussian whose E|X| is the base's E|n|
+        self.c = AA_SHARPNESS[self.kind]
+        self.model = f"(real_t){AA_RAMP[self.kind]!r}, (real_t){var!r}"
+        self.grad2 = f"(real_t){MEAN_GRAD2.get(self.base.function, 0.0)!r}"
+        self.low, self.high = (f"(real_t){v!r}" for v in AA_OWN_GRADIENT)
+        self.cutoff = f"(real_t){AA_CUTOFF[self.kind]!r}"
+
+    def line(self, text: str, indent: int = 2) -> None:
+        self.em.line("    " * indent + text)
+
+    def noise(self, r: int, *, gradient: bool, indent: int) -> str | None:
+        """Assign row ``r``'s noise to n{r}, its partials (dn{r}, per octave 0's lattice)
+        with ``derivatives``; return |grad n|^2 in the octave's cells if ``gradient``."""
+        pad = "    " * indent
+        if not (gradient or self.derivatives):
+            call = self.base.call(self.moved[r], "o.seed", "o.period", self.extra)
+            self.em.line(pad + f"n{r} = {call};")
+            return None
+        value, partials = self.base.jet_exprs(
+            self.em, self.moved[r], "o.seed", "o.period", self.extra
+        )
+        self.em.line(pad + f"n{r} = {value};")
+        if self.derivatives:
+            for k, p in enumerate(partials):
+                self.em.line(pad + f"dn{r}[{k}] = {p} * (real_t)o.freq;")
+        return " + ".join(f"{p} * {p}" for p in partials)
+
+    def declare(self) -> None:
+        zeros = ", ".join("(realv)((real_t)0)" for _ in range(self.dims))
+        for r in self.rows:
+            self.line(f"realv n{r} = (realv)((real_t)0);")
+            if self.derivatives:
+                self.line(f"realv dn{r}[{self.dims}] = {{{zeros}}};")
+
+    def steps(self, r: int, w: str, a: str | None, spread: str = "", indent: int = 2) -> None:
+        """Row ``r``'s steps: with ``a`` None the point sum's (the octave kept whole: the same
+        bits), else the band-limited one with the mean of |n| ``a`` and its ``spread``."""
+        if self.derivatives:
+            term = f"TL_FABS(n{r})" if a is None else a
+            step = _DERIVATIVE_STEPS[self.kind].format(r=r, n=f"n{r}", dims=self.dims, w=w, a=term)
+            self.line(step, indent)
+        ridged = self.kind == "ridged" and self.fractal.antialias
+        if a is None and ridged:
+            self.line(f"tl_ridged_step_kept(&acc{r}, &weight{r}, n{r}, o.amp);", indent)
+        elif a is None:
+            self.line(_STEPS[self.kind].format(acc=f"acc{r}", prev=f"prev{r}", n=f"n{r}"), indent)
+        elif self.kind == "turbulence":
+            self.line(f"tl_turbulence_step_aa(&acc{r}, {a}, o.amp);", indent)
+        else:
+            self.line(f"tl_ridged_step_aa(&acc{r}, &weight{r}, {a}, {spread}, o.amp);", indent)
+
+    def point(self) -> None:
+        """No band-limiting: the point sum."""
+        self.declare()
+        for r in self.rows:
+            self.noise(r, gradient=False, indent=2)
+            self.steps(r, "(realv)((real_t)1)", None)
+
+    def uniform(self) -> None:
+        """A footprint the same in every pixel: scalar weights, one test per octave."""
+        self.line("const real_t fp = f0 * (real_t)o.freq;  // the footprint in the octave's cells")
+        self.line(f"const real_t w = tl_aa_weight1(fp, (real_t){self.c!r});")
+        self.declare()
+        if self.kind == "fbm":
+            for r in self.rows:
+                self.noise(r, gradient=False, indent=2)
+                if self.derivatives:
+                    self.line(_DERIVATIVE_STEPS["fbm"].format(r=r, dims=self.dims, w="(realv)(w)"))
+                self.line(f"tl_fbm_step_aa1(&acc{r}, n{r}, o.amp, w);")
+            return
+        self.line("if (w >= TL_AA_KEEP) {  // the pixel keeps the whole octave")
+        for r in self.rows:
+            self.noise(r, gradient=False, indent=3)
+            self.steps(r, "(realv)((real_t)1)", None, indent=3)
+        self.line(f"}} else if (w >= {self.high}) {{  // nearly whole: the base's mean ramp")
+        self.line(f"const real_t spread = tl_aa_spread2_1(w, fp, {self.grad2}, {self.model});", 3)
+        for r in self.rows:
+            self.noise(r, gradient=False, indent=3)
+        for r in self.rows:
+            self.line(f"realv s{r}, a{r} = tl_aa_abs1((realv)(w) * n{r}, spread, &s{r});", 3)
+        for r in self.rows:
+            if self.kind == "turbulence":
+                self.steps(r, "(realv)(w)", f"a{r}", f"s{r}", indent=3)
+                continue
+            if self.derivatives:  # the weighting of r itself (its spread is too small)
+                step = _DERIVATIVE_STEPS["ridged"].format(
+                    r=r, n=f"n{r}", dims=self.dims, w="(realv)(w)", a=f"a{r}"
+                )
+                self.line(step, 3)
+            self.line(f"tl_ridged_step_sharp(&acc{r}, &weight{r}, a{r}, o.amp);", 3)
+        self.line(f"}} else if (w >= {self.low}) {{  // with its own ramp")
+        # every row's noise, then every row's model and step: the model's long dependency
+        # chains in one block, where the compiler interleaves the rows
+        grad2 = [self.noise(r, gradient=True, indent=3) for r in self.rows]
+        for r in self.rows:
+            spread = f"tl_aa_spread2((realv)(w), (realv)(fp), {grad2[r]}, {self.model})"
+            self.line(f"realv s{r}, a{r} = tl_aa_abs((realv)(w) * n{r}, {spread}, &s{r});", 3)
+        for r in self.rows:
+            self.steps(r, "(realv)(w)", f"a{r}", f"s{r}", indent=3)
+        self.line("} else {  // filtered away (a lacunarity below 1): the mean")
+        self.faded(indent=3)
+        self.line("}")
+
+    def faded(self, indent: int) -> None:
+        """The octave filtered away in every pixel (a footprint the same in every pixel): the
+        model's mean, a scalar."""
+        self.line("real_t spread;", indent)
+        weight = f"tl_aa_weight1(fp, (real_t){self.c!r})"
+        self.line(
+            f"const real_t a = tl_aa_faded1({weight}, fp, {self.grad2}, {self.model}, &spread);",
+            indent,
+        )
+        for r in self.rows:
+            if self.derivatives:
+                step = _DERIVATIVE_STEPS[self.kind].format(
+                    r=r, n=f"n{r}", dims=self.dims, w="(realv)((real_t)0)", a="(realv)(a)"
+                )
+                self.line(step, indent)
+            if self.kind == "turbulence":
+                self.line(f"tl_turbulence_step_aa(&acc{r}, (realv)(a), o.amp);", indent)
+            else:
+                self.line(f"tl_ridged_step_faded(&acc{r}, &weight{r}, a, spread, o.amp);", indent)
+
+    def tail(self) -> None:
+        """The octaves past the last one a pixel can show (a footprint the same in every
+        pixel): their means."""
+        self.line("const real_t fp = f0 * (real_t)o.freq;")
+        if self.derivatives:
+            self.declare()
+        self.faded(indent=2)
+
+    def per_lane(self, footprints: Sequence[str]) -> None:
+        """Each lane its own footprint (a warp): per-lane weights, each row's octave
+        evaluated where some lane needs it."""
+        self.declare()
+        for r in self.rows:
+            self.line(f"const realv fp{r} = {footprints[r]} * (real_t)o.freq;")
+            self.line(f"realv w{r} = tl_aa_weight(fp{r}, (real_t){self.c!r});")
+            if self.kind == "fbm":
+                self.line(f"if (tl_aa_needed(w{r}, {self.cutoff})) {{")
+                self.noise(r, gradient=False, indent=3)
+                self.line("} else {")
+                self.line(f"w{r} = (realv)((real_t)0);", 3)
+                self.line("}")
+                if self.derivatives:
+                    self.line(_DERIVATIVE_STEPS["fbm"].format(r=r, dims=self.dims, w=f"w{r}"))
+                self.line(f"tl_fbm_step_aa(&acc{r}, n{r}, o.amp, w{r});")
+                continue
+            self.line(f"realv a{r}, s{r};")
+            self.line(f"if (!tl_aa_partial(w{r})) {{  // every lane keeps the whole octave")
+            self.noise(r, gradient=False, indent=3)
+            self.steps(r, "(realv)((real_t)1)", None, indent=3)
+            self.line(f"}} else if (tl_aa_needed(w{r}, {self.cutoff})) {{")
+            grad2 = self.noise(r, gradient=True, indent=3)
+            outside = f"(w{r} < {self.low}) | (w{r} >= {self.high})"
+            ramp = f"TL_SELECT({grad2}, (realv)({self.grad2}), TL_RMASK({outside}))"
+            spread = f"tl_aa_spread2(w{r}, fp{r}, {ramp}, {self.model})"
+            self.line(f"a{r} = tl_aa_abs(w{r} * n{r}, {spread}, &s{r});", 3)
+            if self.kind == "ridged":  # lanes kept nearly whole: the plain weighting
+                kept = f"TL_RMASK(w{r} >= {self.high})"
+                self.line(f"s{r} = TL_SELECT(s{r}, (realv)((real_t)0), {kept});", 3)
+            self.steps(r, f"w{r}", f"a{r}", f"s{r}", indent=3)
+            self.line("} else {  // filtered away in every lane: the mean")
+            faded = f"tl_aa_faded(w{r}, fp{r}, {self.grad2}, {self.model}, &s{r})"
+            self.line(f"a{r} = {faded};", 3)
+            if self.derivatives:
+                step = _DERIVATIVE_STEPS[self.kind].format(
+                    r=r, n=f"n{r}", dims=self.dims, w="(realv)((real_t)0)", a=f"a{r}"
+                )
+                self.line(step, 3)
+            if self.kind == "ridged":
+                self.line(f"tl_ridged_step_faded_lanes(&acc{r}, &weight{r}, a{r}, s{r}, o.amp);", 3)
+            else:
+                self.line(f"tl_turbulence_step_aa(&acc{r}, a{r}, o.amp);", 3)
+            self.line("}")
 
 
 #: derivative steps, after the octave's value n and partials dn (kernels/noise/fractal.cl)
@@ -396,12 +609,16 @@ def fbm(
         1e75 so the weights fit float32; gains above 1 weigh the fine octaves most).
     antialias : bool
         Band-limit the sum (Perlin or 2D value noise bases): octave ``k`` is weighted by
-        ``exp(-c f_k^2)`` (``c`` 0.73; 0.55 for turbulence, 0.5 for ridged), ``f_k`` a
-        pixel's footprint in its cells (the render's pixel
-        size through the coordinates' derivatives, so warps and scales count), and
-        octaves below 1e-3 in every pixel are not evaluated. Samples at points
+        ``exp(-c f_k^2)`` (``c`` 0.73; 0.62 for turbulence, 0.57 for ridged), ``f_k`` a
+        pixel's footprint in its cells (the render's pixel size through the coordinates'
+        derivatives, so warps and scales count); turbulence and ridged octaves take the
+        mean of ``|n|`` over the pixel. Octaves weighted below 0.1 in every pixel (a
+        footprint over about 2 cells; 0.25 for turbulence and ridged) are not evaluated:
+        with 8 octaves an antialiased render measured 1.0 to 2.7 times the speed of a
+        point-sampled one from 2 to 16 pixels per cell. Samples at points
         (:meth:`~texlib.Field.sample`) have no footprint and stay point-sampled.
-        ``docs/texturing.md`` ("Band-limited fractals") has the error measurements.
+        ``docs/texturing.md`` ("Band-limited fractals") has the model and the error and
+        speed measurements.
 
     Returns
     -------

@@ -20,6 +20,7 @@ by a central difference of the node alone (``Field.derivative_step``).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 from ..errors import ArgumentTypeError, InvalidArgumentError
@@ -196,7 +197,9 @@ class Footprinted(Field):
     are its ``dims`` coordinates ``at`` and, last, the stretch ``max_i |grad at_i|`` (texture
     units of ``at_i`` per texture unit of the render), which :func:`resolve_footprints`
     derives from the graph as rendered, so warps and scales applied around the node
-    count. With ``antialias`` off a node takes no stretch input."""
+    count; where it is the same in every pixel (scales and rotations, no warp) it is one
+    constant, a number (kind ``num``) in the generated code. With ``antialias`` off a node
+    takes no stretch input."""
 
     dims: int = 2
     antialias: bool = False
@@ -214,7 +217,22 @@ def _stretch(at: Sequence[Field]) -> Field:
         assert squared is not None
         length = sqrt(squared)
         stretch = length if stretch is None else maximum(stretch, length)
-    return Const(0.0) if stretch is None else stretch
+    return Const(0.0) if stretch is None else _folded(stretch)
+
+
+def _folded(stretch: Field) -> Field:
+    """``stretch`` as one :class:`~texlib.graph.ops.Const` where it is a function of
+    constants alone (no warp: scales, rotations), its value by interval arithmetic (exact
+    there); such a stretch is the same in every pixel, and a node reading it as a number
+    (kind ``num``) can take its footprint as a scalar."""
+    from .bounds import bounds
+    from .codegen import topo_order
+    from .ops import Const
+
+    if any(not node.inputs and not isinstance(node, Const) for node in topo_order(stretch)):
+        return stretch
+    ((low, high),) = bounds(stretch)
+    return Const(low) if low == high and math.isfinite(low) else stretch
 
 
 def resolve_footprints(root: Field) -> Field:
