@@ -33,6 +33,7 @@ from ._runtime.validate import check_int
 from .errors import InvalidArgumentError, MissingFileError
 from .gallery_keys import (
     MANIFEST,
+    TIME_DIGITS,
     KeyInputs,
     Manifest,
     PanelRecord,
@@ -396,14 +397,16 @@ def _render_files(
     if material:
         images.append(f"{plan.name}_tiled.png")
         write_image(out / images[1], np.tile(image[:, :size], (2, 2, 1)))
+    # times rounded as the manifest stores them, so that this run's page and the page of a
+    # later run that skips the panel read the same numbers (and the page is not rewritten)
     return PanelRecord(
         key=plan.key,
         fast_key=plan.fast_key,
         kind="material" if material else "field",
         images=tuple(images),
-        seconds=min(times),
-        first_seconds=times[0],
-        build_seconds=build_seconds,
+        seconds=round(min(times), TIME_DIGITS),
+        first_seconds=round(times[0], TIME_DIGITS),
+        build_seconds=round(build_seconds, TIME_DIGITS),
         repeats=repeats,
     )
 

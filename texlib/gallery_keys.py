@@ -38,6 +38,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "MANIFEST",
+    "TIME_DIGITS",
     "KeyInputs",
     "Manifest",
     "PanelRecord",
@@ -56,6 +57,8 @@ __all__ = [
 MANIFEST = ".texlib-gallery.json"
 #: The manifest's layout (a manifest of another format is ignored: every panel re-renders).
 FORMAT = 1
+#: Decimals of the seconds a record keeps (microseconds).
+TIME_DIGITS = 6
 #: The precision and dtype the gallery renders with (part of every key).
 PRECISION = "float32"
 
@@ -115,7 +118,7 @@ class PanelRecord:
         """The record as JSON values (times rounded to microseconds)."""
         value = {**dataclasses.asdict(self), "images": list(self.images)}
         for time in ("seconds", "first_seconds", "build_seconds"):
-            value[time] = round(value[time], 6)
+            value[time] = round(value[time], TIME_DIGITS)
         return value
 
     @classmethod
