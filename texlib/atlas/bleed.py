@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .gutters import padded
+from .gutters import slot_texels
 
 if TYPE_CHECKING:
     from .pages import Atlas, Entry
@@ -130,23 +130,15 @@ def _values_match(atlas: Atlas, entry: Entry, rows: np.ndarray, cols: np.ndarray
     """Whether the page's level-0 texels at ``rows x cols`` equal the item's own texels and
     gutters computed afresh (texels outside the slot compare False)."""
     source = atlas._sources[entry.alias_of or entry.name]
-    pixels = source.pixels
-    if pixels is None:
-        assert source.field is not None
-        pixels = source.field.render(source.shape).reshape(*source.shape, -1)
-    from .pages import _spread
-
     x, y, w, h = entry.slot
     page = atlas.images[entry.page].reshape(*atlas.images[entry.page].shape[:2], -1)
-    slot_shape = (w, h) if entry.rotated else (h, w)
-    own = padded(
-        _spread(pixels, page.shape[2]),
-        (atlas.gutter, atlas.gutter),
-        slot_shape,
+    own = slot_texels(
+        source.texels(page.shape[2]),
+        atlas.gutter,
+        (w, h),
+        rotated=entry.rotated,
         tileable=source.tileable,
     )
-    if entry.rotated:
-        own = np.rot90(own, k=-1)
     inside_r = (rows >= y) & (rows < y + h)
     inside_c = (cols >= x) & (cols < x + w)
     match = np.zeros((rows.size, cols.size), bool)

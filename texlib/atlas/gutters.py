@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["fill_gutters", "gutter_indices", "padded"]
+__all__ = ["fill_gutters", "gutter_indices", "padded", "slot_texels"]
 
 
 def gutter_indices(size: int, before: int, total: int, *, tileable: bool) -> np.ndarray:
@@ -50,3 +50,16 @@ def padded(
     c = gutter_indices(cols, before[1], slot[1], tileable=tileable)
     out: np.ndarray = pixels[r][:, c]
     return out
+
+
+def slot_texels(
+    texels: np.ndarray, gutter: int, size: tuple[int, int], *, rotated: bool, tileable: bool
+) -> np.ndarray:
+    """The slot of an item as its page stores it: ``texels`` (``(rows, cols, channels)``)
+    with ``gutter`` texels before them on each axis and the rest of the slot filled, turned
+    90 degrees clockwise when ``rotated``; ``size`` is the slot's ``(width, height)`` as
+    placed on the page."""
+    width, height = size
+    before = (height, width) if not rotated else (width, height)  # rows, cols before a turn
+    filled = padded(texels, (gutter, gutter), before, tileable=tileable)
+    return np.rot90(filled, k=-1) if rotated else filled

@@ -19,7 +19,7 @@ from .._runtime.validate import check_shape
 from ..errors import ArgumentTypeError, InvalidArgumentError
 from ..graph.field import Field
 
-__all__ = ["Item", "Source", "item", "load_items"]
+__all__ = ["Item", "Source", "item", "load_items", "spread_channels"]
 
 #: channel counts a page can hold: grey, RGB, RGBA
 PAGE_CHANNELS = (1, 3, 4)
@@ -73,6 +73,28 @@ class Source:
     @property
     def trimmed(self) -> bool:
         return self.shape != self.source_size
+
+    def texels(self, channels: int) -> np.ndarray:
+        """The item's texels as float32 ``(rows, cols, channels)``: its pixels, or its field
+        rendered, spread to ``channels`` (:func:`spread_channels`)."""
+        pixels = self.pixels
+        if pixels is None:
+            assert self.field is not None  # a source holds pixels or a field
+            pixels = self.field.render(self.shape).reshape(*self.shape, -1)
+        return spread_channels(pixels, channels)
+
+
+def spread_channels(pixels: np.ndarray, channels: int) -> np.ndarray:
+    """``(rows, cols, k)`` pixels as ``channels`` channels: grey repeated to RGB, alpha 1
+    added where there is none."""
+    have = pixels.shape[2]
+    if have == channels:
+        return pixels
+    colour = np.repeat(pixels, 3, axis=2) if have == 1 else pixels[..., :3]
+    if channels == 3:
+        return colour
+    alpha = pixels[..., 3:] if have == 4 else np.ones((*pixels.shape[:2], 1), np.float32)
+    return np.concatenate([colour, alpha], axis=2)
 
 
 def load_items(

@@ -17,7 +17,6 @@ import numpy as np
 
 from ..errors import InvalidArgumentError
 from .items import load_items
-from .pages import _spread
 
 __all__ = ["TextureArray", "texture_array"]
 
@@ -92,15 +91,7 @@ def texture_array(items: Mapping[str, object]) -> TextureArray:
         if s.field is not None and s.channels == channels:
             s.field.render(s.shape, out=layer[..., 0] if channels == 1 else layer)
         else:
-            pixels = s.pixels if s.pixels is not None else _render(s.field, s.shape)
-            layer[...] = _spread(pixels, channels)
+            layer[...] = s.texels(channels)
     if channels == 1:
         layers = layers[..., 0]
     return TextureArray(tuple(s.name for s in sources), np.ascontiguousarray(layers))
-
-
-def _render(field: object, shape: tuple[int, int]) -> np.ndarray:
-    from ..graph.field import Field
-
-    assert isinstance(field, Field)
-    return field.render(shape).reshape(*shape, -1)

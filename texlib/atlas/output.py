@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .._runtime.validate import check_choice
-from ..errors import ArgumentTypeError, InvalidArgumentError, MissingFileError
+from ..errors import ArgumentTypeError, InvalidArgumentError
 from .formats import FORMATS, libgdx_atlas, texlib_json, texturepacker_json
 
 if TYPE_CHECKING:
@@ -152,8 +152,6 @@ def _write_page(
     from ..io import write_image
 
     image = atlas.images[page]
-    if not path.parent.is_dir():
-        raise MissingFileError(f"folder {str(path.parent)!r} does not exist")
     if not image_format.endswith("-mip"):
         write_image(path, image, bits=bits, colorspace=colorspace)
         return

@@ -20,8 +20,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .._runtime.validate import check_int
-from ..errors import ArgumentTypeError
-from .gutters import fill_gutters, padded
+from ..errors import ArgumentTypeError, InvalidArgumentError
+from .gutters import fill_gutters, slot_texels
 from .items import Source, load_items
 from .packing import Layout, Placement, pack_rects
 
@@ -292,14 +292,13 @@ def pack(
     )
     layout = _scaled(layout, grid)
     channels = max(s.channels for s in sources)
-    channels = 3 if channels == 2 else channels
     images = [np.zeros((h, w, channels), np.float32) for w, h in layout.pages]
     _precompile([s for s in unique if s.field is not None], progress, jobs)
     for i, s in enumerate(unique, 1):
         _place(images[layout.placements[s.name].page], layout.placements[s.name], s, gutter)
         if progress:
             progress("render", i, len(unique))
-    entries = {s.name: _entry(s, layout, gutter, sources) for s in sources}
+    entries = {s.name: _entry(s, layout, gutter) for s in sources}
     pages = [p.reshape(p.shape[:2]) if channels == 1 else p for p in images]
     return Atlas(pages, entries, layout, padding, gutter, levels, {s.name: s for s in sources})
 
@@ -311,8 +310,6 @@ def _slot_size(source: Source, gutter: int, grid: int) -> tuple[int, int]:
 
 
 def _too_large(source: Source, w: int, h: int, gutter: int, max_size: int) -> ValueError:
-    from ..errors import InvalidArgumentError
-
     return InvalidArgumentError(
         f"items[{source.name!r}] is {source.shape[1]}x{source.shape[0]} texels, "
         f"{w}x{h} with its {gutter}-texel gutters and alignment: larger than "
@@ -350,43 +347,24 @@ def _place(page: np.ndarray, place: Placement, source: Source, gutter: int) -> N
     rows, cols = source.shape
     slot = page[place.y : place.y + place.height, place.x : place.x + place.width]
     if place.rotated or source.pixels is not None:
-        pixels = source.pixels if source.pixels is not None else _rendered(source)
-        # the slot's (rows, cols) before a clockwise turn
-        slot_size = (place.width, place.height) if place.rotated else (place.height, place.width)
-        filled = padded(
-            _spread(pixels, page.shape[2]), (gutter, gutter), slot_size, tileable=source.tileable
+        slot[...] = slot_texels(
+            source.texels(page.shape[2]),
+            gutter,
+            (place.width, place.height),
+            rotated=place.rotated,
+            tileable=source.tileable,
         )
-        slot[...] = np.rot90(filled, k=-1) if place.rotated else filled
         return
     assert source.field is not None
     inner = slot[gutter : gutter + rows, gutter : gutter + cols]
     if source.channels == page.shape[2]:  # rendered straight into the page
         source.field.render((rows, cols), out=inner[..., 0] if source.channels == 1 else inner)
     else:
-        inner[...] = _spread(_rendered(source), page.shape[2])
+        inner[...] = source.texels(page.shape[2])
     fill_gutters(slot, (gutter, gutter), (rows, cols), tileable=source.tileable)
 
 
-def _rendered(source: Source) -> np.ndarray:
-    assert source.field is not None
-    image = source.field.render(source.shape)
-    return image.reshape(*source.shape, -1)
-
-
-def _spread(pixels: np.ndarray, channels: int) -> np.ndarray:
-    """``(rows, cols, k)`` pixels as ``channels`` channels: grey repeated to RGB, alpha 1
-    added where there is none."""
-    have = pixels.shape[2]
-    if have == channels:
-        return pixels
-    colour = np.repeat(pixels, 3, axis=2) if have == 1 else pixels[..., :3]
-    if channels == 3:
-        return colour
-    alpha = pixels[..., 3:] if have == 4 else np.ones((*pixels.shape[:2], 1), np.float32)
-    return np.concatenate([colour, alpha], axis=2)
-
-
-def _entry(source: Source, layout: Layout, gutter: int, sources: list[Source]) -> Entry:
+def _entry(source: Source, layout: Layout, gutter: int) -> Entry:
     place = layout.placements[source.alias_of or source.name]
     rows, cols = source.shape
     w, h = (rows, cols) if place.rotated else (cols, rows)
