@@ -88,6 +88,7 @@ def test_scales_and_warps_through_at_count_in_the_footprint():
     assert_allclose(warped.render((64, 64)), scaled.render((64, 64)), atol=2e-6)
 
 
+@pytest.mark.slow  # kernel-heavy: with the slow set (CI runs both)
 def test_a_footprint_the_same_in_every_pixel_is_a_scalar_and_warps_keep_per_lane_ones():
     def body(field):  # tl_field's generated code
         source = tl.show_source(field)
@@ -126,6 +127,7 @@ def test_mean_abs_constants_match_the_noises():
         assert abs(measured - MEAN_ABS[function]) < 3e-3, (function, measured)
 
 
+@pytest.mark.slow  # 4096^2 samples per noise: with the slow set (CI runs both)
 def test_mean_gradient_constants_match_the_noises():
     def mean_square(field, side):
         return field.render((side, side), precision="float64", dtype=np.float64).mean()

@@ -249,7 +249,15 @@ def test_tileable_fields_have_tileable_gradients():
     assert_allclose(a, b, atol=1e-4)
 
 
-@pytest.mark.parametrize("metric", ["euclidean", "manhattan", "chebyshev", "minkowski"])
+@pytest.mark.parametrize(
+    "metric",
+    [
+        "euclidean",
+        pytest.param("manhattan", marks=pytest.mark.slow),
+        pytest.param("chebyshev", marks=pytest.mark.slow),
+        "minkowski",
+    ],
+)
 @pytest.mark.parametrize("output", ["f1", "f2", "f2-f1"])
 def test_voronoi_distances_differentiate_exactly(metric, output):
     # the gradient of the distance to the site(s) the search found, against float64 central

@@ -355,6 +355,7 @@ def test_script_text_splits_the_docstring_from_the_code():
 # --------------------------------------------------------------------------- watch and CLI
 
 
+@pytest.mark.slow  # a whole build, then a rebuild: with the slow set (CI runs both)
 def test_watch_renders_a_changed_script_again(src, tmp_path):
     out = tmp_path / "out"
     lines = []
