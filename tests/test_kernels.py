@@ -211,3 +211,49 @@ def test_gpu_style_code_paths(width):
 def test_simulated_devices_refuse_unknown_facts():
     with pytest.raises(TypeError, match="warp_size"), simulate_device(warp_size=32):
         pass
+
+
+@pytest.mark.parametrize(
+    ("version", "cpu"),
+    [
+        ("OpenCL 3.0 PoCL HSTR: pthread-x86_64-pc-linux-gnu-skylake-avx512", "skylake-avx512"),
+        ("OpenCL 3.0 PoCL HSTR: pthread-x86_64-unknown-linux-gnu-znver3", "znver3"),
+        ("OpenCL 3.0 PoCL HSTR: pthread-x86_64-unknown-linux-gnu-generic", "generic"),
+        ("OpenCL 3.0 CUDA", None),
+        ("OpenCL 3.0 PoCL HSTR: pthread-x86_64", None),
+    ],
+)
+def test_pocl_target_cpu_is_read_off_the_version_string(version, cpu):
+    assert _device.pocl_target_cpu(version) == cpu
+
+
+class _FakeDevice:
+    def __init__(self, name, version):
+        self.name, self.version = name, version
+
+
+class _FakePlatform:
+    def __init__(self, name, devices):
+        self.name, self._devices = name, devices
+
+    def get_devices(self):
+        return self._devices
+
+
+def test_the_pocl_that_knows_the_cpu_is_picked_over_one_that_targets_generic(monkeypatch):
+    generic = _FakeDevice("pthread-AMD EPYC", "PoCL HSTR: pthread-x86_64-unknown-linux-gnu-generic")
+    known = _FakeDevice("pthread-EPYC", "PoCL HSTR: pthread-x86_64-pc-linux-gnu-skylake-avx512")
+    other = _FakeDevice("gpu", "OpenCL 3.0 CUDA")
+    pocl = _device._POCL_NAME
+    for order in ([generic, known], [known, generic]):
+        platforms = [_FakePlatform("NVIDIA CUDA", [other])]
+        platforms += [_FakePlatform(pocl, [d]) for d in order]
+        monkeypatch.setattr(cl, "get_platforms", lambda platforms=platforms: platforms)
+        monkeypatch.delenv("TEXLIB_DEVICE", raising=False)
+        assert _device._pick_device() is known
+    # the only PoCL is still picked (its first build explains the failure), not another device
+    platforms = [_FakePlatform("NVIDIA CUDA", [other]), _FakePlatform(pocl, [generic])]
+    monkeypatch.setattr(cl, "get_platforms", lambda: platforms)
+    assert _device._pick_device() is generic
+    assert not _device.pocl_can_compile(generic.version)
+    assert "pocl-opencl-icd" in _device.UNKNOWN_CPU_HINT

@@ -46,16 +46,20 @@ def _pocl_cache_dir() -> str:
     return os.path.join(base, "pocl", "kcache")
 
 
-def cmd_info(_args: argparse.Namespace) -> int:
-    """Print the device texlib uses and what it can do."""
+def cmd_info(args: argparse.Namespace) -> int:
+    """Print the device texlib uses and what it can do; with --check, build a kernel on it."""
     from ._runtime.context import runtime
-    from ._runtime.device import list_devices
+    from ._runtime.device import list_devices, pocl_target_cpu
     from ._runtime.programs import kernels_dir
 
-    facts = runtime().facts
-    print(f"platform        {facts.platform}")
+    rt = runtime()
+    facts = rt.facts
+    print(f"platform        {facts.platform} ({rt.context.devices[0].platform.version.strip()})")
     print(f"device          {facts.name}")
     print(f"OpenCL version  {facts.version}")
+    target = pocl_target_cpu(facts.version)
+    if target:
+        print(f"compiles for    {target} (the LLVM CPU name of PoCL's kernels)")
     print(
         f"fp64            {'yes' if facts.fp64 else 'no'} (coordinates in "
         f"{'double' if facts.fp64 else 'float: no huge-coordinate guarantee'})"
@@ -72,6 +76,27 @@ def cmd_info(_args: argparse.Namespace) -> int:
     print(f"kernel sources  {kernels_dir()}")
     others = [f"{p}:{d} {pn} / {dn}" for p, d, pn, dn in list_devices()]
     print("devices         " + "\n                ".join(others))
+    if args.check:
+        return _check_build()
+    return 0
+
+
+def _check_build() -> int:
+    """Build and run one small field on the default device: 0 when it works, else 1."""
+    import numpy as np
+
+    from .errors import TexlibError
+    from .generators.noise import perlin
+
+    try:
+        values = perlin(scale=4.0, seed=1).render((8, 8))
+    except TexlibError as err:
+        print(f"check           FAILED\n{err}", file=sys.stderr)
+        return 1
+    if not np.all(np.isfinite(values)):
+        print("check           FAILED: the kernel ran but wrote non-finite values", file=sys.stderr)
+        return 1
+    print("check           ok (built and ran a Perlin field)")
     return 0
 
 
@@ -222,6 +247,11 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"texlib {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     info = sub.add_parser("info", help="show the OpenCL device and its capabilities")
+    info.add_argument(
+        "--check",
+        action="store_true",
+        help="also build and run a small kernel; exit 1 if the device cannot",
+    )
     info.set_defaults(run=cmd_info)
     gallery = sub.add_parser(
         "gallery",

@@ -3,7 +3,10 @@
 Choice of the default device, in order: ``PYOPENCL_CTX`` (pyopencl's own variable), then
 ``TEXLIB_DEVICE`` (``"P:D"`` platform and device indices, or a case-insensitive substring of
 "platform name / device name"), then PoCL (the CPU device installed from PyPI), then the first
-device of the first platform.
+device of the first platform. Where several PoCL builds are installed, one whose compiler knows
+the host CPU comes first: a PoCL whose LLVM predates the CPU targets ``generic``, which its
+compiler refuses on x86-64 (PoCL 3.0 from PyPI on AMD Zen 5, for one), so it cannot build
+any kernel there.
 
 :func:`simulate_device` makes code see another device profile (narrower vectors, no fp64, no
 zero-copy outputs, ...) on the device at hand: the one supported way for tests to exercise
@@ -26,6 +29,7 @@ import pyopencl as cl
 from ..errors import ArgumentTypeError, DeviceError
 
 __all__ = [
+    "UNKNOWN_CPU_HINT",
     "DeviceFacts",
     "default_context",
     "device_facts",
@@ -39,6 +43,31 @@ _FIX = (
     "dependency of texlib), or install your GPU vendor's OpenCL driver, then pick a device "
     "with PYOPENCL_CTX or TEXLIB_DEVICE (e.g. TEXLIB_DEVICE=0:0 or TEXLIB_DEVICE=pocl)."
 )
+
+UNKNOWN_CPU_HINT = (
+    "PoCL's compiler does not know this CPU: its LLVM predates it, so it targets 'generic', "
+    "which it refuses on x86-64 (PoCL 3.0 from PyPI on AMD Zen 5, for one). Install a newer "
+    "PoCL beside it (Debian or Ubuntu: `apt install pocl-opencl-icd`); texlib then picks the "
+    "PoCL that knows the CPU. Or pick another device with TEXLIB_DEVICE."
+)
+
+
+def pocl_target_cpu(version: str) -> str | None:
+    """The LLVM CPU a PoCL device compiles for, read off its version string, else None.
+
+    PoCL ends the string with ``HSTR: <driver>-<arch>-<vendor>-<os>-<env>-<cpu>``, e.g.
+    ``HSTR: pthread-x86_64-pc-linux-gnu-skylake-avx512`` gives ``"skylake-avx512"``.
+    """
+    _, marker, hstr = version.partition("HSTR:")
+    parts = hstr.strip().split("-")
+    if not marker or len(parts) < 6:
+        return None
+    return "-".join(parts[5:])
+
+
+def pocl_can_compile(version: str) -> bool:
+    """False for a PoCL device whose LLVM did not recognise the x86-64 host CPU."""
+    return not ("x86_64" in version and pocl_target_cpu(version) == "generic")
 
 
 @dataclass(frozen=True)
@@ -138,9 +167,12 @@ def _pick_device() -> cl.Device:
             if wanted.lower() in f"{pn} / {dn}".lower():
                 return device(p, d)
         raise no_device_error(f"TEXLIB_DEVICE={wanted!r} matches no device.")
-    for p, d, pn, _ in listed:
-        if pn == _POCL_NAME:
-            return device(p, d)
+    pocl = [device(p, d) for p, d, pn, _ in listed if pn == _POCL_NAME]
+    for candidate in pocl:
+        if pocl_can_compile(candidate.version):
+            return candidate
+    if pocl:
+        return pocl[0]  # its first build says why it fails (UNKNOWN_CPU_HINT)
     p, d, _, _ = listed[0]
     return device(p, d)
 

@@ -25,6 +25,7 @@ from pathlib import Path
 import pyopencl as cl
 
 from ..errors import KernelBuildError, TexlibError
+from .device import UNKNOWN_CPU_HINT
 
 __all__ = [
     "BUILD_OPTIONS",
@@ -139,9 +140,10 @@ def build_program(
             "w", prefix=f"texlib-{digest}-", suffix=".cl", delete=False
         ) as saved:
             saved.write(source)
-        raise KernelBuildError(
-            origin, options, device.name.strip(), log.strip() or str(err), saved.name
-        ) from err
+        log = log.strip() or str(err)
+        if "unknown target CPU 'generic'" in log:
+            log = f"{log}\n{UNKNOWN_CPU_HINT}"
+        raise KernelBuildError(origin, options, device.name.strip(), log, saved.name) from err
     with _count_lock:
         _builds += 1
     return program.all_kernels()

@@ -37,7 +37,8 @@ MESH_MODES = ("flat", "gouraud", "phong")
 
 def _unit_rows(v: np.ndarray) -> np.ndarray:
     length = np.linalg.norm(v, axis=-1, keepdims=True)
-    return v / np.where(length > 0, length, 1.0)
+    unit: np.ndarray = v / np.where(length > 0, length, 1.0)
+    return unit
 
 
 def vertex_normals(vertices: np.ndarray, triangles: np.ndarray) -> np.ndarray:
