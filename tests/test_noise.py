@@ -595,3 +595,56 @@ def _check_uniform_axes(device):
     for field in _one_cell_fields():
         for region in [(0.1234, -0.77, 1.3, 0.61), (-3e4, 2e4, -3e4 + 1, 2e4 + 3)]:
             _check_one_cell_bits(field, region, render=device.get("fp64", True))
+
+
+# ---- the int64 <-> double detour of AVX2 targets gives the same bits -----------------------------
+
+
+def _detour_fields():
+    x, y = tl.coords()
+    return [
+        tl.perlin(scale=10, seed=3),
+        tl.perlin(scale=6, seed=4, at=(y, 0.61, x)),
+        tl.fbm(tl.perlin(scale=5, seed=7), octaves=6),
+        tl.white_noise(scale=9, seed=6),
+        tl.value_noise(scale=7, seed=5, interp="bicubic"),
+        tl.fbm(tl.perlin(scale=4, seed=8, tileable=True), octaves=3),
+        tl.voronoi(scale=6, seed=2),
+    ]
+
+
+# lattice cells near 0, near +-2^33 (beyond 32 bits) and past the clamp at 2^51, negative ones
+_DETOUR_REGIONS = [
+    (-3.7, -2.2, -1.1, 0.4),
+    (-1.2e9, 9.9e8, -1.2e9 + 3, 9.9e8 + 1),
+    (2.5e14, -2.5e14, 2.5e14 + 2, -2.5e14 + 1),
+]
+
+
+def _check_detour(fields, lanes):
+    for field in fields:
+        for region in _DETOUR_REGIONS:
+            X, Y = _grid_points(region, True)
+            got = []
+            for detour in (False, True):
+                with simulate_device(int64_double_detour=detour, **lanes):
+                    source = tl.show_source(field)
+                    assert f"#define TL_SCALAR_INT64_DOUBLE {int(detour)}\n" in source
+                    got.append(
+                        (field.render((64, 64), region=region), field.sample(X.ravel(), Y.ravel()))
+                    )
+            (image, samples), (image_detour, samples_detour) = got
+            assert_array_equal(image_detour, image, err_msg=f"{field.describe()} {region}")
+            assert_array_equal(samples_detour, samples, err_msg=f"{field.describe()} {region}")
+
+
+def test_the_int64_detour_gives_the_same_bits():
+    # x86-64 below AVX-512DQ splits lattice positions through exact 32-bit conversions
+    # (common/lattice.cl): the cells it finds are the int64 path's, bit for bit
+    _check_detour(_detour_fields()[:3], {})
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("lanes", [{}, {"vector_width": 8}, {"vector_width": 4}])
+def test_the_int64_detour_gives_the_same_bits_everywhere(lanes):
+    _check_detour(_detour_fields(), lanes)

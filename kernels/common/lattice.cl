@@ -55,7 +55,15 @@ TL_INLINE void _tl_split(coordv p, uintv *cell, realv *f)
 {
     const coordv fl = __builtin_elementwise_floor(p);
     *f = TL_REAL(p - fl);
+#if TL_SCALAR_INT64_DOUBLE
+    // fl mod 2^32 in double, m = fl - 2^32 floor(fl 2^-32) in [0, 2^32): every step is exact
+    // for |fl| <= 2^51 (integers below 2^53, scaling by powers of 2), and m - 2^31 fits an
+    // int, which AVX2 converts in one instruction; xor 2^31 adds it back modulo 2^32
+    const coordv m = fl - (coord_t)0x1p32 * __builtin_elementwise_floor(fl * (coord_t)0x1p-32);
+    const uintv low = TL_AS(uint, TL_CONVERT(int, m - (coord_t)0x1p31)) ^ 0x80000000u;
+#else
     const uintv low = TL_CONVERT(uint, TL_CONVERT(long, fl));
+#endif
     *cell = TL_SELECT(low, (uintv)0u, TL_CONVERT(int, p != p));  // NaN: cell 0
 }
 #elif TL_COORD_DOUBLE

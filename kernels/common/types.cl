@@ -68,6 +68,18 @@ typedef intv rmaskv;
 #define TL_RMASK(m) (m)
 #endif
 
+// x86-64 without AVX-512DQ (AVX2 and older) has no vector conversion between int64 and double:
+// the compiler converts such a vector lane by lane, in scalar instructions. Hot paths that
+// would convert take an exact detour through 32-bit conversions there (lattice.cl,
+// field/entry.cl); every path gives the same bits. The host may choose (tests force both).
+#ifndef TL_SCALAR_INT64_DOUBLE
+#if defined(__x86_64__) && !defined(__AVX512DQ__)
+#define TL_SCALAR_INT64_DOUBLE 1
+#else
+#define TL_SCALAR_INT64_DOUBLE 0
+#endif
+#endif
+
 #if TL_COORD_DOUBLE
 typedef double coord_t;
 typedef TL_V(double) coordv;

@@ -65,6 +65,13 @@ static inline void _tl_store(__global tl_out_t *out, long first, int valid, real
 
 #if !TL_ENTRY_POINTS
 
+// |column| below this and every integer from it to column + TL_W - 1 is exact in coord_t
+#if TL_COORD_DOUBLE
+#define _TL_EXACT_COLUMNS (0x1l << 52)
+#else
+#define _TL_EXACT_COLUMNS (0x1l << 23)
+#endif
+
 // The TL_GRID_ROWS x TL_W pixels from row r0, column c0.
 TL_INLINE void _tl_grid_cell(__global tl_out_t *out, const int rows, const int cols,
                             const int pitch,
@@ -72,8 +79,17 @@ TL_INLINE void _tl_grid_cell(__global tl_out_t *out, const int rows, const int c
                             const coord_t dx, const coord_t dy, const int r0, const int c0,
                             TL_GRAPH_PARAMS)
 {
-    const longv col = (long)c0 + gx + TL_CONVERT(long, TL_IOTA);
-    const coordv x = x0 + (TL_COORD(col) + (coord_t)0.5) * dx;
+    // The columns base + 0 ... base + TL_W - 1 in coordinate precision: from one scalar
+    // conversion plus the exact lane offsets where base + lane is exact in coord_t (the same
+    // values as converting each column; AVX2 has no vector int64 -> double conversion),
+    // else column by column
+    const long base = (long)c0 + gx;
+    coordv column;
+    if (base > -_TL_EXACT_COLUMNS && base < _TL_EXACT_COLUMNS)
+        column = (coord_t)base + TL_COORD(TL_IOTA);
+    else
+        column = TL_COORD(base + TL_CONVERT(long, TL_IOTA));
+    const coordv x = x0 + (column + (coord_t)0.5) * dx;
     const int valid = cols - c0 < TL_W ? cols - c0 : TL_W;
     // All rows are evaluated before any is stored, so that the compiler can share their
     // x-only work and interleave them, TL_FIELD_ROWS at a time (each row's pixels come out

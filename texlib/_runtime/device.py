@@ -102,6 +102,12 @@ class DeviceFacts:
     max_alloc_bytes, global_mem_bytes : int
         The largest single buffer and the total memory of the device, in bytes; texlib
         refuses larger operations before allocating anything.
+    int64_double_detour : bool or None
+        Whether field kernels split lattice positions through exact 32-bit conversions
+        instead of int64 <-> double vector conversions, which x86-64 lacks below AVX-512DQ
+        (``TL_SCALAR_INT64_DOUBLE``, ``kernels/common/types.cl``). None (the default): each
+        kernel decides from the CPU it is compiled for. Tests set it both ways to check that
+        the two paths give the same bits.
     """
 
     name: str
@@ -117,6 +123,7 @@ class DeviceFacts:
     grid_rows: int
     max_alloc_bytes: int
     global_mem_bytes: int
+    int64_double_detour: bool | None = None
 
 
 def list_devices() -> list[tuple[int, int, str, str]]:

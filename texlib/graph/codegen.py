@@ -374,6 +374,11 @@ def generate(
         f"#define TL_BLOCK_Y {block_y}",
         f"#define TL_BLOCK_POINTS {block_points}",
         f"#define TL_ENTRY_POINTS {int(entry == 'points')}",
+        *(
+            [f"#define TL_SCALAR_INT64_DOUBLE {int(facts.int64_double_detour)}"]
+            if facts.int64_double_detour is not None
+            else []
+        ),
         "#pragma OPENCL FP_CONTRACT OFF",
         # relaxed math ignores the pragma above; these keep each operation's rounding even
         # in "fast" mode, where a noise's one-cell and per-lane paths (common/lattice.cl)
