@@ -359,11 +359,15 @@ TL_INLINE tl_axis_t tl_axis(coordv p, coord_t period, uint prime, uint salt, int
 // pixels of a noise whose cells are wider than a pixel) need the hash terms of cells c .. c+15
 // only: one vector of them, terms[m] = fold((c + m) prime ^ salt), that each lane indexes by
 // its offset o = cell - c (o and o + 1 <= 15). A noise then hashes its corners once per cell
-// (a vector over cells) and gives each lane its own by a permute (TL_PERMUTE: AVX-512, 16
-// float lanes). Returns 1 when every lane's o <= 14.
-#if TL_W == 16 && !TL_REAL_DOUBLE && defined(__AVX512F__) && defined(__has_builtin)
-#if __has_builtin(__builtin_ia32_permvarsf512) && __has_builtin(__builtin_reduce_and)
+// (a vector over cells) and gives each lane its own by a permute (TL_PERMUTE: AVX-512's
+// vpermps over 16 float lanes, or AVX2's over 8). Returns 1 when every lane's o <= TL_W - 2.
+#if !TL_REAL_DOUBLE && defined(__has_builtin)
+#if __has_builtin(__builtin_reduce_and)
+#if TL_W == 16 && defined(__AVX512F__) && __has_builtin(__builtin_ia32_permvarsf512)
 #define TL_PERMUTE(v, i) __builtin_ia32_permvarsf512(v, TL_AS(int, i))
+#elif TL_W == 8 && defined(__AVX2__) && __has_builtin(__builtin_ia32_permvarsf256)
+#define TL_PERMUTE(v, i) __builtin_ia32_permvarsf256(v, TL_AS(int, i))
+#endif
 #endif
 #endif
 
@@ -374,6 +378,6 @@ static inline int tl_axis_table(const tl_axis_t *a, coord_t period, uint prime, 
     const uint c = _TL_LANE0(a->cell);
     *o = a->cell - c;
     *terms = tl_hash_foldv(((uintv)(c) + TL_CONVERT(uint, TL_IOTA)) * prime ^ salt);
-    return period <= (coord_t)0 && __builtin_reduce_and(*o <= 14u) != 0;
+    return period <= (coord_t)0 && __builtin_reduce_and(*o <= (uint)(TL_W - 2)) != 0;
 }
 #endif

@@ -67,8 +67,16 @@ static inline realv _tl_grad3_1(uint h, realv x, realv y, realv z)
 }
 
 // table[i] per lane, where lanes permute (common/lattice.cl); otherwise the select forms.
+// An 8-lane permute reads entries 0-7, all that 2D indices (g < 8) need; 3D indices (g < 16)
+// take two such permutes and pick by bit 3 (_TL_LOOKUP16).
 #ifdef TL_PERMUTE
 #define _TL_LOOKUP(table, i) TL_PERMUTE(*(__constant realv *)(table), i)
+#if TL_W == 16
+#define _TL_LOOKUP16 _TL_LOOKUP
+#else
+#define _TL_LOOKUP16(table, i)                                                                 \
+    TL_SELECT(_TL_LOOKUP(table, i), _TL_LOOKUP((table) + 8, i), ((i) & 8u) != 0u)
+#endif
 #endif
 
 // v with its sign flipped where bit `bit` of h is set. Float values flip by XOR-ing that bit,
@@ -104,7 +112,8 @@ static inline realv _tl_grad3(uintv h, realv x, realv y, realv z)
 {
     uintv g = h >> 28;
 #ifdef _TL_LOOKUP
-    return _TL_LOOKUP(_TL_G3X, g) * x + _TL_LOOKUP(_TL_G3Y, g) * y + _TL_LOOKUP(_TL_G3Z, g) * z;
+    return _TL_LOOKUP16(_TL_G3X, g) * x + _TL_LOOKUP16(_TL_G3Y, g) * y +
+           _TL_LOOKUP16(_TL_G3Z, g) * z;
 #else
     realv u = TL_SELECT(y, x, TL_RMASK(g < 8u));
     realv v = TL_SELECT(TL_SELECT(z, x, TL_RMASK((g == 12u) | (g == 14u))), y,
@@ -182,9 +191,9 @@ TL_INLINE realv tl_perlin3(coordv px, coordv py, coordv pz, uint seed, coord_t p
             const int j = jk & 1, k = jk >> 1;
             const uint hyz = (j ? y.s1 : y.s0) ^ (k ? z.s1 : z.s0);
             const uintv g = tl_hash_restv(hx ^ hyz) >> 28;
-            const realv cx = _TL_LOOKUP(_TL_G3X, g);
-            const realv t = _TL_LOOKUP(_TL_G3Y, g) * (j ? gy : y.f) +
-                            _TL_LOOKUP(_TL_G3Z, g) * (k ? gz : z.f);
+            const realv cx = _TL_LOOKUP16(_TL_G3X, g);
+            const realv t = _TL_LOOKUP16(_TL_G3Y, g) * (j ? gy : y.f) +
+                            _TL_LOOKUP16(_TL_G3Z, g) * (k ? gz : z.f);
             d[2 * jk] = TL_PERMUTE(cx, o) * x.f + TL_PERMUTE(t, o);
             d[2 * jk + 1] = TL_PERMUTE(cx, o1) * gx + TL_PERMUTE(t, o1);
         }
@@ -220,26 +229,14 @@ static inline realv _tl_fade5_d(realv f)
 
 // The gradient (cx, cy) of corner hash h, g = h >> 29 as in _tl_grad2: (+-1, +-1) with the
 // signs from bits 29 and 30 of h; sqrt2 (+-1, 0) or sqrt2 (0, +-1) (bit 30) with the sign
-// from bit 29. Read from the tables by a permute where lanes permute: TL_PERMUTE (AVX-512,
-// 16 lanes), or AVX2's 8-lane permute (vpermps), which indexes the tables' first 8 entries:
-// two instructions per corner where the select form takes about 18.
-#if !defined(_TL_LOOKUP) && TL_W == 8 && !TL_REAL_DOUBLE && defined(__AVX2__) &&                \
-    defined(__has_builtin)
-#if __has_builtin(__builtin_ia32_permvarsf256)
-#define _TL_LOOKUP8(table, i) \
-    __builtin_ia32_permvarsf256(*(__constant realv *)(table), TL_AS(int, i))
-#endif
-#endif
-#if defined(_TL_LOOKUP) && !defined(_TL_LOOKUP8)
-#define _TL_LOOKUP8 _TL_LOOKUP
-#endif
-
+// from bit 29. Read from the tables by a permute where lanes permute (_TL_LOOKUP: AVX-512
+// or AVX2): two instructions per corner where the select form takes about 18.
 static inline void _tl_grad2_coeffs(uintv h, realv *cx, realv *cy)
 {
-#ifdef _TL_LOOKUP8
+#ifdef _TL_LOOKUP
     const uintv g = h >> 29;
-    *cx = _TL_LOOKUP8(_TL_G2X, g);
-    *cy = _TL_LOOKUP8(_TL_G2Y, g);
+    *cx = _TL_LOOKUP(_TL_G2X, g);
+    *cy = _TL_LOOKUP(_TL_G2Y, g);
 #else
     const rmaskv axis = TL_RMASK((h & 0x80000000u) != 0u), bit1 = TL_RMASK((h & 0x40000000u) != 0u);
     const realv one = (realv)((real_t)1), zero = (realv)((real_t)0), r2 = (realv)_TL_R2;
