@@ -242,6 +242,9 @@ def on_clear_caches(hook: Callable[[], None]) -> Callable[[], None]:
     return hook
 
 
+on_clear_caches(load_source.cache_clear)
+
+
 def clear_caches() -> None:
     """Drop every built kernel, generated source and scratch buffer texlib holds.
 

@@ -14,6 +14,7 @@ inspection.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import re
 import tempfile
@@ -43,8 +44,9 @@ BUILD_OPTIONS = ("-w", "-cl-kernel-arg-info")
 _INCLUDE = re.compile(r'^[ \t]*#[ \t]*include[ \t]*"([^"]+)"[ \t]*$', re.MULTILINE)
 
 
+@functools.cache
 def kernels_dir() -> Path:
-    """Return the folder of ``.cl`` sources.
+    """Return the folder of ``.cl`` sources (found once per process).
 
     An installed wheel carries them as ``texlib/kernels``; a checkout or an editable install
     reads ``<repo>/kernels`` (the editable wheel's copy would be a stale snapshot).
@@ -90,8 +92,14 @@ def inline_includes(text: str, origin: str, *, _seen: set[str] | None = None) ->
     return "".join(out)
 
 
+@functools.cache
 def load_source(name: str) -> str:
-    """Return ``kernels/<name>`` with its includes inlined."""
+    """Return ``kernels/<name>`` with its includes inlined.
+
+    Read once per process (every filter or resize call asks for its source, and reading and
+    inlining the files took longer than a small resize): :func:`texlib.clear_caches` drops
+    the copies, so an edited kernel file is read again after it.
+    """
     path = kernels_dir() / name
     if not path.is_file():
         raise TexlibError(f"kernel file {name} not found under {kernels_dir()}")

@@ -30,6 +30,7 @@ is accurate, but not promised to match another render's bits.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from fractions import Fraction
@@ -87,6 +88,7 @@ def _simplest_fraction(lo: Fraction, hi: Fraction, limit: int, depth: int = 0) -
     return found if found.denominator <= limit else None
 
 
+@functools.lru_cache(maxsize=4096)  # a render's axes are asked for again and again
 def axis_grid(lo: float, hi: float, n: int) -> AxisGrid:
     """Return the canonical :class:`AxisGrid` of ``n`` pixels over ``[lo, hi)`` where the axis
     has one (see the module docstring), else the plain one."""
