@@ -22,6 +22,7 @@ It writes ``benchmarks/results/results.md`` and ``benchmarks/results/speed_vs_er
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import subprocess
@@ -440,13 +441,16 @@ def other_sections(repeats):
 def _machine():
     """The machine facts every result table is labelled with."""
     from texlib._runtime.context import runtime
+    from texlib._runtime.device import pocl_target_cpu
 
     facts = runtime().facts
     isa = vector_isa()
+    target = pocl_target_cpu(facts.version)
     header = (
         f"CPU {cpu_model()}, {os.cpu_count()} cores, vector ISA {isa} (/proc/cpuinfo); "
         f"texlib vector width {facts.vector_width} float / {facts.vector_width_double} double "
-        f"pixels per work-item; {facts.platform} / {facts.name} ({facts.version}); "
+        f"pixels per work-item; {facts.platform} / {facts.name} ({facts.version}"
+        f"{f', kernels compiled for {target}' if target else ''}); "
         f"peers {peers._versions()}"
     )
     return {
@@ -617,12 +621,28 @@ def main(argv=None):
         help="512x512, 3 repeats, 64x64 error tile; no build latency, Voronoi study, "
         "filter/raster sections",
     )
+    parser.add_argument(
+        "--lanes",
+        type=int,
+        choices=(1, 2, 4, 8, 16),
+        help="render with this many float lanes per work-item (and half as many double "
+        "ones) instead of the device's: with POCL_KERNELLIB_NAME=avx2 on a PoCL built with "
+        "CPU variants, an AVX-512 machine runs the kernels an AVX2 machine gets (--lanes 8)",
+    )
     parser.add_argument("--out", default=str(HERE / "results"))
     args = parser.parse_args(argv)
     if args.quick:
         args.size, args.repeats, args.tile = 512, 3, 64
         args.no_build_latency = True
-    result = run(args)
+    lanes = contextlib.nullcontext()
+    if args.lanes:
+        from texlib._runtime.device import simulate_device
+
+        lanes = simulate_device(
+            vector_width=args.lanes, vector_width_double=max(args.lanes // 2, 1)
+        )
+    with lanes:
+        result = run(args)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "results.json").write_text(json.dumps(result, indent=1))
