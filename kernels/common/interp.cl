@@ -5,13 +5,15 @@
 // Quintic fade 6t^5 - 15t^4 + 10t^3 (improved Perlin noise): C2, fade(0)=0, fade(1)=1.
 // Near t = 1 the polynomial cancels (6 - 15 + 10 = 1) and loses ~20 bits of float; the fade
 // is symmetric, fade(t) = 1 - fade(1 - t), and 1 - t is exact for t >= 0.5, so the upper half
-// is evaluated from its mirror. This took 2D Perlin's max error from 1.6e-6 to ~3e-7.
+// is evaluated from its mirror. This took 2D Perlin's max error from 1.6e-6 to ~3e-7. The
+// Horner steps and the blend a + t (b - a) are fused multiply-adds where the hardware has them.
 // tl_fade5 takes a vector, tl_fade5_1 one value (a uniform axis: common/lattice.cl).
 #define _TL_DEFINE_FADE5(name, type)                                                          \
     static inline type name(type t)                                                                  \
     {                                                                                         \
         const type s = t > (real_t)0.5 ? (real_t)1 - t : t;                                   \
-        const type f = s * s * s * (s * (s * (real_t)6 - (real_t)15) + (real_t)10);           \
+        const type six = (real_t)6, fifteen = (real_t)-15, ten = (real_t)10;                \
+        const type f = s * s * s * TL_MAD(s, TL_MAD(s, six, fifteen), ten);                   \
         return t > (real_t)0.5 ? (real_t)1 - f : f;                                           \
     }
 
@@ -24,7 +26,7 @@ _TL_DEFINE_FADE5(tl_fade5_1, real_t)
 
 static inline realv tl_lerp(realv a, realv b, realv t)
 {
-    return a + t * (b - a);
+    return TL_MAD(t, b - a, a);
 }
 
 // Catmull-Rom (Keys, a = -0.5) weights of the taps at -1, 0, 1, 2 for a fraction t in [0, 1).

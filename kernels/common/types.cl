@@ -80,6 +80,21 @@ typedef intv rmaskv;
 #endif
 #endif
 
+// a * b + c rounded once where the hardware fuses them (x86 FMA3, GPUs), else a multiply and
+// an add. Each use is one fixed operation, so every path and lane width that evaluates the
+// same expression gets the same bits; the interpolation weights and blends take it
+// (common/interp.cl).
+#if TL_REAL_DOUBLE
+#if defined(__FMA__) || defined(FP_FAST_FMA)
+#define TL_MAD(a, b, c) fma(a, b, c)
+#endif
+#elif defined(__FMA__) || defined(FP_FAST_FMAF)
+#define TL_MAD(a, b, c) fma(a, b, c)
+#endif
+#ifndef TL_MAD
+#define TL_MAD(a, b, c) ((a) * (b) + (c))
+#endif
+
 #if TL_COORD_DOUBLE
 typedef double coord_t;
 typedef TL_V(double) coordv;
