@@ -31,6 +31,8 @@
 
 // ---- kernels ------------------------------------------------------------------------------
 
+#define _TL_CHAINS_FROM 8  // taps from which a pass sums 4 rows at once
+
 // Work-group: (gx, gy) work-items computing a tile of tile_rows x (gx * TL_W) output pixels
 // of plane get_global_id(2). stage: (tile_rows + ny - 1) x pitch, mid: tile_rows x pitch
 // reals, pitch = TL_PITCH(gx * TL_W + nx - 1).
@@ -48,19 +50,43 @@ __kernel void correlate_grid(__global real_t *out, const int out_rows, const int
                                                   tile_rows, ny - 1, nx - 1, mode, cval);
     barrier(CLK_LOCAL_MEM_FENCE);
 
+    // With _TL_CHAINS_FROM taps or more, both passes run 4 rows of a work-item at once:
+    // each row's sum is one chain of multiply-adds (the same order, so the same bits, as one
+    // row at a time), and independent chains let the core overlap their latencies where a
+    // single chain waits on each add (a sigma-3 gaussian, 25 taps: 37% less time with AVX2,
+    // up to 13% with AVX-512; a 5-tap box gains nothing; docs/performance.md).
     const int strips = t.pitch / TL_W;
     const int fix_cval = mode == TL_BORDER_CONSTANT && (t.sx0 < 0 || t.sx0 + t.scols > cols);
+    const int down = t.gy * t.pitch;  // from a work-item's row to its next
     for (int s = t.lx; s < strips; s += t.gx) {
-        for (int r = t.ly; r < tile_rows; r += t.gy) {
+        const intv x = t.sx0 + s * TL_W + TL_IOTA;
+        const intv beyond = x < 0 || x >= cols;  // constant mode: mid is cval there
+        const rmaskv outside = TL_RMASK(fix_cval ? beyond : (intv)0);
+        int r = t.ly;
+        for (; ny >= _TL_CHAINS_FROM && r + 3 * t.gy < tile_rows; r += 4 * t.gy) {
+            __local const real_t *p = stage + r * t.pitch + s * TL_W;
+            realv a0 = wy[0] * TL_VLOAD_L(p), a1 = wy[0] * TL_VLOAD_L(p + down);
+            realv a2 = wy[0] * TL_VLOAD_L(p + 2 * down), a3 = wy[0] * TL_VLOAD_L(p + 3 * down);
+            for (int k = 1; k < ny; ++k) {
+                const real_t w = wy[k];
+                __local const real_t *q = p + k * t.pitch;
+                a0 += w * TL_VLOAD_L(q);
+                a1 += w * TL_VLOAD_L(q + down);
+                a2 += w * TL_VLOAD_L(q + 2 * down);
+                a3 += w * TL_VLOAD_L(q + 3 * down);
+            }
+            __local real_t *m = mid + r * t.pitch + s * TL_W;
+            TL_VSTORE_L(TL_SELECT(a0, (realv)cval, outside), m);
+            TL_VSTORE_L(TL_SELECT(a1, (realv)cval, outside), m + down);
+            TL_VSTORE_L(TL_SELECT(a2, (realv)cval, outside), m + 2 * down);
+            TL_VSTORE_L(TL_SELECT(a3, (realv)cval, outside), m + 3 * down);
+        }
+        for (; r < tile_rows; r += t.gy) {
             __local const real_t *p = stage + r * t.pitch + s * TL_W;
             realv acc = wy[0] * TL_VLOAD_L(p);
             for (int k = 1; k < ny; ++k)
                 acc += wy[k] * TL_VLOAD_L(p + k * t.pitch);
-            if (fix_cval) {
-                const intv x = t.sx0 + s * TL_W + TL_IOTA;
-                acc = TL_SELECT(acc, (realv)cval, TL_RMASK(x < 0 || x >= cols));
-            }
-            TL_VSTORE_L(acc, mid + r * t.pitch + s * TL_W);
+            TL_VSTORE_L(TL_SELECT(acc, (realv)cval, outside), mid + r * t.pitch + s * TL_W);
         }
     }
     barrier(CLK_LOCAL_MEM_FENCE);
@@ -68,7 +94,27 @@ __kernel void correlate_grid(__global real_t *out, const int out_rows, const int
     const int c = t.c0 + t.lx * TL_W;
     if (c >= out_cols)
         return;
-    for (int r = t.ly; r < tile_rows && t.r0 + r < out_rows; r += t.gy) {
+    const int rows_here = min(tile_rows, out_rows - t.r0);
+    int r = t.ly;
+    for (; nx >= _TL_CHAINS_FROM && r + 3 * t.gy < rows_here; r += 4 * t.gy) {
+        __local const real_t *p = mid + r * t.pitch + t.lx * TL_W;
+        realv a0 = wx[0] * TL_VLOAD_L(p), a1 = wx[0] * TL_VLOAD_L(p + down);
+        realv a2 = wx[0] * TL_VLOAD_L(p + 2 * down), a3 = wx[0] * TL_VLOAD_L(p + 3 * down);
+        for (int k = 1; k < nx; ++k) {
+            const real_t w = wx[k];
+            a0 += w * TL_VLOAD_L(p + k);
+            a1 += w * TL_VLOAD_L(p + k + down);
+            a2 += w * TL_VLOAD_L(p + k + 2 * down);
+            a3 += w * TL_VLOAD_L(p + k + 3 * down);
+        }
+        __global real_t *o = out + (long)(t.r0 + r) * out_cols + c;
+        const long next = (long)t.gy * out_cols;
+        tl_filter_store(o, out_cols - c, a0);
+        tl_filter_store(o + next, out_cols - c, a1);
+        tl_filter_store(o + 2 * next, out_cols - c, a2);
+        tl_filter_store(o + 3 * next, out_cols - c, a3);
+    }
+    for (; r < rows_here; r += t.gy) {
         __local const real_t *p = mid + r * t.pitch + t.lx * TL_W;
         realv acc = wx[0] * TL_VLOAD_L(p);
         for (int k = 1; k < nx; ++k)
