@@ -35,9 +35,9 @@ TL_INLINE realv tl_perlin3_d(coordv px, coordv py, coordv pz, uint seed, coord_t
 // noise's corner term is cx fx + cy fy (+ cz fz). Products by +-1 and 0 are exact and the
 // select form below flips sqrt2 fx, so both forms give the same bits (up to the sign of a
 // zero). The tables serve corners that every lane shares (lanes in one cell: a scalar load
-// and two or three vector multiplies) and, with AVX-512, the per-lane gradients (one permute
-// per coefficient instead of a chain of selects, which is faster; measured:
-// docs/performance.md).
+// and two or three vector multiplies) and, where lanes permute (16 with AVX-512, 8 with AVX2),
+// the per-lane gradients (one permute per coefficient instead of a chain of selects, which
+// is faster; measured: docs/performance.md).
 //   2D: g & 4 == 0: (+-1, +-1); g & 4: sqrt2 (+-1, 0) and sqrt2 (0, +-1); sign of the first
 //       nonzero component from bit 0, of the second from bit 1. Entries 8-15 repeat 0-7 (a
 //       vector permute reads 16).
