@@ -270,7 +270,8 @@ def run(args):
         print(f"FastNoise2 driver: {peers.fastnoise2_path()} ({fn2.simd})", flush=True)
     thread_counts = _peer_threads(args.threads_peer)
     x, _ = tl.coords()
-    roof = _time_render(x * 0 + 1, shape, "float32", args.repeats)
+    roof_field = x * 0 + 1
+    roof = _time_render(roof_field, shape, "float32", args.repeats)
     rows = []
     for w in workloads():
         if args.only and w.name not in args.only:
@@ -282,9 +283,13 @@ def run(args):
         if w.peer and not args.no_peers:
             contenders = _contenders(w.peer, shape, SCALE, thread_counts, fn2)
         ours = {"texlib": lambda w=w: w.field.render(shape, precision=MODES[0])}
-        medians = alternating_medians(
-            [ours] + [{key: fn} for key, fn in contenders.items()], repeats=args.repeats
-        )
+        turns = [ours] + [{key: fn} for key, fn in contenders.items()]
+        if w.name == "white":
+            # the roof in the same turns: the standalone figure drifts with the machine
+            turns.append({"roof": lambda: roof_field.render(shape, precision=MODES[0])})
+        medians = alternating_medians(turns, repeats=args.repeats)
+        if "roof" in medians:
+            entry["roof_in_turns"] = msamples_per_s(n, medians["roof"])
         for mode in MODES:
             if mode == MODES[0]:
                 seconds = medians["texlib"]
@@ -485,7 +490,16 @@ def markdown(result):
                 f"| {row['workload']} | {mode} | {m['msps']:.0f} | {m['msps_out']:.0f} | "
                 f"{m['max_err']:.1e} | {m['rms_err']:.1e} |"
             )
-    lines += ["", f"Write-only roof (a constant field): {result['roof']:.0f} Msamples/s.", ""]
+    lines += ["", f"Write-only roof (a constant field): {result['roof']:.0f} Msamples/s."]
+    for row in result["rows"]:
+        if "roof_in_turns" in row:
+            white = row["modes"][MODES[0]]["msps"]
+            lines.append(
+                f"White noise taking turns with the roof: {white:.0f} against "
+                f"{row['roof_in_turns']:.0f} Msamples/s ({row['roof_in_turns'] / white:.2f}x "
+                "below it)."
+            )
+    lines.append("")
     peer_rows = [r for r in result["rows"] if r["peers"]]
     if peer_rows:
         lines += [
