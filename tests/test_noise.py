@@ -504,6 +504,10 @@ def _one_cell_fields():
         tl.turbulence(tl.value_noise(scale=1.5, seed=7), octaves=4),
         tl.ridged(tl.perlin(scale=1.5, seed=7, at=(x, y, 0.3)), octaves=4),
         tl.fbm(tl.perlin(scale=2, seed=8, tileable=True), octaves=3),
+        # Voronoi hashes and places a shared cell's 3x3 sites once (voronoi/cells.cl)
+        tl.voronoi(scale=2, seed=9),
+        tl.voronoi(scale=3, seed=9, output="edge", tileable=True),
+        tl.voronoi(scale=2, seed=9, output="f2", metric="manhattan", jitter=0.5),
     ]
 
 

@@ -178,9 +178,49 @@ static inline void _tl_vor_visit(const _tl_vor_point *q, _tl_vor_best *best, int
     _tl_vor_consider(q, best, a, b, sx, sy, h, metric, e);
 }
 
+#if TL_W > 1
+// The scalar twin of _tl_vor_term, for a cell every lane shares.
+static inline uint _tl_vor_term1(uint c, int a, coord_t period, uint prime)
+{
+    if (period > (coord_t)0) {
+        int per = (int)period;
+        int w = ((int)c + a) % per;
+        w = w < 0 ? w + per : w;
+        return (uint)w * prime;
+    }
+    return (c + (uint)a) * prime;
+}
+#endif
+
 // The 3x3 block (rings 0 and 1), fully unrolled, each axis' hash terms computed once.
 static inline void _tl_vor_block3(const _tl_vor_point *q, _tl_vor_best *best, int metric, real_t e)
 {
+#if TL_W > 1
+    // Lanes in one cell (neighbouring pixels, where cells are wider than a vector): the 9
+    // sites are every lane's, so they are hashed and placed once, in scalar code doing the
+    // vector code's operations (the same bits); only the distances are per lane.
+    if (tl_lanes_equal(q->cx) && tl_lanes_equal(q->cy)) {
+        uint sx1[3], sy1[3];
+        for (int k = 0; k < 3; ++k) {
+            sx1[k] = _tl_vor_term1(_TL_LANE0(q->cx), k - 1, q->period, TL_PX);
+            sy1[k] = _tl_vor_term1(_TL_LANE0(q->cy), k - 1, q->period, TL_PY);
+        }
+#pragma unroll
+        for (int b = -1; b <= 1; ++b) {
+#pragma unroll
+            for (int a = -1; a <= 1; ++a) {
+                const uint h = tl_hash_mix1(sx1[a + 1] ^ sy1[b + 1] ^ q->s);
+                const real_t u = (real_t)(h & 0xFFFFu) * (real_t)0x1p-16;
+                const real_t v = (real_t)(h >> 16) * (real_t)0x1p-16;
+                const real_t sx = (real_t)a + ((real_t)0.5 + q->jitter * (u - (real_t)0.5));
+                const real_t sy = (real_t)b + ((real_t)0.5 + q->jitter * (v - (real_t)0.5));
+                _tl_vor_consider(q, best, a, b, (realv)(sx), (realv)(sy), (uintv)(h), metric,
+                                 e);
+            }
+        }
+        return;
+    }
+#endif
     uintv tx[3], ty[3];
     for (int k = 0; k < 3; ++k) {
         tx[k] = _tl_vor_term(q->cx, k - 1, q->period, TL_PX);
