@@ -115,7 +115,8 @@ def _run(code, **env):
 def test_texlib_device_selects_by_index_and_name():
     code = "import texlib._runtime.device as d; print(d.default_context().devices[0].name)"
     name = _device.default_context().devices[0].name
-    assert _run(code, TEXLIB_DEVICE="0:0").stdout.strip() == name
+    p, d = next((p, d) for p, d, _, dn in _device.list_devices() if dn == name)
+    assert _run(code, TEXLIB_DEVICE=f"{p}:{d}").stdout.strip() == name
     assert _run(code, TEXLIB_DEVICE="pthread").stdout.strip() == name
 
 
@@ -219,6 +220,8 @@ def test_simulated_devices_refuse_unknown_facts():
         ("OpenCL 3.0 PoCL HSTR: pthread-x86_64-pc-linux-gnu-skylake-avx512", "skylake-avx512"),
         ("OpenCL 3.0 PoCL HSTR: pthread-x86_64-unknown-linux-gnu-znver3", "znver3"),
         ("OpenCL 3.0 PoCL HSTR: pthread-x86_64-unknown-linux-gnu-generic", "generic"),
+        ("OpenCL 3.0 PoCL HSTR: pthread-x86_64-apple-darwin19.6.0-haswell", "haswell"),
+        ("OpenCL 3.0 PoCL HSTR: pthread-aarch64-unknown-linux-gnu-cortex-a72", "cortex-a72"),
         ("OpenCL 3.0 CUDA", None),
         ("OpenCL 3.0 PoCL HSTR: pthread-x86_64", None),
     ],
@@ -235,6 +238,8 @@ class _FakeDevice:
 class _FakePlatform:
     def __init__(self, name, devices):
         self.name, self._devices = name, devices
+        for device in devices:
+            device.platform = self
 
     def get_devices(self):
         return self._devices
@@ -251,6 +256,14 @@ def test_the_pocl_that_knows_the_cpu_is_picked_over_one_that_targets_generic(mon
         monkeypatch.setattr(cl, "get_platforms", lambda platforms=platforms: platforms)
         monkeypatch.delenv("TEXLIB_DEVICE", raising=False)
         assert _device._pick_device() is known
+    # a name that matches both PoCLs ("pthread") picks the one that can compile
+    platforms = [_FakePlatform(pocl, [generic]), _FakePlatform(pocl, [known])]
+    monkeypatch.setattr(cl, "get_platforms", lambda: platforms)
+    monkeypatch.setenv("TEXLIB_DEVICE", "pthread")
+    assert _device._pick_device() is known
+    monkeypatch.setenv("TEXLIB_DEVICE", "0:0")  # an index is taken as it is
+    assert _device._pick_device() is generic
+    monkeypatch.delenv("TEXLIB_DEVICE")
     # the only PoCL is still picked (its first build explains the failure), not another device
     platforms = [_FakePlatform("NVIDIA CUDA", [other]), _FakePlatform(pocl, [generic])]
     monkeypatch.setattr(cl, "get_platforms", lambda: platforms)

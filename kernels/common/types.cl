@@ -69,9 +69,9 @@ typedef intv rmaskv;
 #endif
 
 // x86-64 without AVX-512DQ (AVX2 and older) has no vector conversion between int64 and double:
-// the compiler converts such a vector lane by lane, in scalar instructions. Hot paths that
-// would convert take an exact detour through 32-bit conversions there (lattice.cl,
-// field/entry.cl); every path gives the same bits. The host may choose (tests force both).
+// the compiler converts such a vector lane by lane, in scalar instructions. The lattice split
+// takes an exact detour through 32-bit conversions there (lattice.cl), with the same bits;
+// the host may choose (tests force both). field/entry.cl avoids the conversion everywhere.
 #ifndef TL_SCALAR_INT64_DOUBLE
 #if defined(__x86_64__) && !defined(__AVX512DQ__)
 #define TL_SCALAR_INT64_DOUBLE 1

@@ -41,28 +41,37 @@ _POCL_NAME = "Portable Computing Language"
 _FIX = (
     "Install the CPU OpenCL runtime with `pip install pocl-binary-distribution` (it is a "
     "dependency of texlib), or install your GPU vendor's OpenCL driver, then pick a device "
-    "with PYOPENCL_CTX or TEXLIB_DEVICE (e.g. TEXLIB_DEVICE=0:0 or TEXLIB_DEVICE=pocl)."
+    "with PYOPENCL_CTX or TEXLIB_DEVICE (e.g. TEXLIB_DEVICE=0:0, or TEXLIB_DEVICE=pthread "
+    "for PoCL's CPU device)."
 )
 
 UNKNOWN_CPU_HINT = (
     "PoCL's compiler does not know this CPU: its LLVM predates it, so it targets 'generic', "
     "which it refuses on x86-64 (PoCL 3.0 from PyPI on AMD Zen 5, for one). Install a newer "
     "PoCL beside it (Debian or Ubuntu: `apt install pocl-opencl-icd`); texlib then picks the "
-    "PoCL that knows the CPU. Or pick another device with TEXLIB_DEVICE."
+    "PoCL that knows the CPU (its device name then carries the CPU, e.g. "
+    "pthread-skylake-avx512-...). Or pick another device with TEXLIB_DEVICE (`texlib info` "
+    "lists them)."
 )
+
+# LLVM triple environments (the optional fourth part of a triple), to tell them from a CPU
+_TRIPLE_ENVIRONMENTS = ("gnu", "musl", "android", "eabi", "msvc", "itanium", "cygnus", "macabi")
 
 
 def pocl_target_cpu(version: str) -> str | None:
     """The LLVM CPU a PoCL device compiles for, read off its version string, else None.
 
-    PoCL ends the string with ``HSTR: <driver>-<arch>-<vendor>-<os>-<env>-<cpu>``, e.g.
-    ``HSTR: pthread-x86_64-pc-linux-gnu-skylake-avx512`` gives ``"skylake-avx512"``.
+    PoCL ends the string with ``HSTR: <driver>-<LLVM triple>-<cpu>``, the triple
+    ``<arch>-<vendor>-<os>[-<environment>]``: ``HSTR: pthread-x86_64-pc-linux-gnu-skylake-avx512``
+    gives ``"skylake-avx512"``, ``HSTR: pthread-x86_64-apple-darwin19.6.0-haswell``
+    ``"haswell"``.
     """
     _, marker, hstr = version.partition("HSTR:")
     parts = hstr.strip().split("-")
-    if not marker or len(parts) < 6:
+    if not marker or len(parts) < 5:
         return None
-    return "-".join(parts[5:])
+    cpu = parts[5:] if parts[4].startswith(_TRIPLE_ENVIRONMENTS) else parts[4:]
+    return "-".join(cpu) or None
 
 
 def pocl_can_compile(version: str) -> bool:
@@ -170,10 +179,16 @@ def _pick_device() -> cl.Device:
             if (p, d) not in {(pp, dd) for pp, dd, _, _ in listed}:
                 raise no_device_error(f"TEXLIB_DEVICE={wanted!r} names no device.")
             return device(p, d)
-        for p, d, pn, dn in listed:
-            if wanted.lower() in f"{pn} / {dn}".lower():
-                return device(p, d)
-        raise no_device_error(f"TEXLIB_DEVICE={wanted!r} matches no device.")
+        matches = [
+            device(p, d) for p, d, pn, dn in listed if wanted.lower() in f"{pn} / {dn}".lower()
+        ]
+        if not matches:
+            raise no_device_error(f"TEXLIB_DEVICE={wanted!r} matches no device.")
+        # "pthread" matches every PoCL: the one that can compile for this CPU first
+        usable = [
+            m for m in matches if m.platform.name != _POCL_NAME or pocl_can_compile(m.version)
+        ]
+        return (usable or matches)[0]
     pocl = [device(p, d) for p, d, pn, _ in listed if pn == _POCL_NAME]
     for candidate in pocl:
         if pocl_can_compile(candidate.version):
