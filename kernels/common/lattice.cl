@@ -358,9 +358,10 @@ TL_INLINE tl_axis_t tl_axis(coordv p, coord_t period, uint prime, uint salt, int
 // Lanes of an untiled axis that span at most TL_W - 1 cells, from lane 0's cell c
 // (neighbouring pixels of a noise whose cells are wider than a pixel) need the hash terms of
 // cells c .. c + TL_W - 1 only: one vector of them, terms[m] = fold((c + m) prime ^ salt),
-// that each lane indexes by its offset o = cell - c (o and o + 1 <= TL_W - 1). A noise then hashes its corners once per cell
-// (a vector over cells) and gives each lane its own by a permute (TL_PERMUTE: AVX-512's
-// vpermps over 16 float lanes, or AVX2's over 8). Returns 1 when every lane's o <= TL_W - 2.
+// that each lane indexes by its offset o = cell - c (o and o + 1 <= TL_W - 1). A noise then
+// hashes its corners once per cell (a vector over cells) and gives each lane its own by a
+// permute (TL_PERMUTE: AVX-512's vpermps over 16 float lanes, or AVX2's over 8). Returns 1
+// when every lane's o <= TL_W - 2.
 #if !TL_REAL_DOUBLE && defined(__has_builtin)
 #if __has_builtin(__builtin_reduce_and)
 #if TL_W == 16 && defined(__AVX512F__) && __has_builtin(__builtin_ia32_permvarsf512)

@@ -90,17 +90,25 @@ static inline realv _tl_vor_dist_of(realv key, int metric)
     return metric == TL_VORONOI_EUCLIDEAN ? sqrt(key) : key;
 }
 
-// The hash term of cell c + a along one axis (wrapped modulo the period when tiled).
-static inline uintv _tl_vor_term(uintv c, int a, coord_t period, uint prime)
-{
-    if (period > (coord_t)0) {
-        int per = (int)period;
-        intv w = (TL_AS(int, c) + a) % per;
-        w = TL_SELECT(w, w + per, w < 0);
-        return TL_AS(uint, w) * prime;
+// The hash term of cell c + a along one axis (wrapped modulo the period when tiled). The ...1
+// forms here take a cell every lane shares and do the same operations (the same values).
+#define _TL_DEFINE_VOR_TERM(name, utype, itype, as_i, as_u)                                   \
+    static inline utype name(utype c, int a, coord_t period, uint prime)                      \
+    {                                                                                         \
+        if (period > (coord_t)0) {                                                            \
+            int per = (int)period;                                                            \
+            itype w = (as_i(c) + a) % per;                                                    \
+            w = TL_SELECT(w, w + per, w < 0);                                                 \
+            return as_u(w) * prime;                                                           \
+        }                                                                                     \
+        return (c + (uint)a) * prime;                                                         \
     }
-    return (c + (uint)a) * prime;
-}
+#define _TL_AS_INTV(x) TL_AS(int, x)
+#define _TL_AS_UINTV(x) TL_AS(uint, x)
+_TL_DEFINE_VOR_TERM(_tl_vor_term, uintv, intv, _TL_AS_INTV, _TL_AS_UINTV)
+#if TL_W > 1
+_TL_DEFINE_VOR_TERM(_tl_vor_term1, uint, int, as_int, as_uint)
+#endif
 
 typedef struct {
     uintv cx, cy;  // the point's cell (wrapped when tiled)
@@ -114,15 +122,20 @@ typedef struct {
 
 // Site of the cell whose hash terms are tx, ty, at offset (a, b) from the point's cell,
 // relative to the point's cell origin, and its hash.
-static inline void _tl_vor_site_h(const _tl_vor_point *q, uintv tx, uintv ty, int a, int b,
-                           realv *sx, realv *sy, uintv *h)
-{
-    *h = tl_hash_mixv(tx ^ ty ^ q->s);
-    realv u = TL_REAL(*h & 0xFFFFu) * (real_t)0x1p-16;
-    realv v = TL_REAL(*h >> 16) * (real_t)0x1p-16;
-    *sx = (real_t)a + ((real_t)0.5 + q->jitter * (u - (real_t)0.5));
-    *sy = (real_t)b + ((real_t)0.5 + q->jitter * (v - (real_t)0.5));
-}
+#define _TL_DEFINE_VOR_SITE(name, utype, rtype, mix, to_real)                                 \
+    static inline void name(const _tl_vor_point *q, utype tx, utype ty, int a, int b,         \
+                            rtype *sx, rtype *sy, utype *h)                                   \
+    {                                                                                         \
+        *h = mix(tx ^ ty ^ q->s);                                                             \
+        rtype u = to_real(*h & 0xFFFFu) * (real_t)0x1p-16;                                    \
+        rtype v = to_real(*h >> 16) * (real_t)0x1p-16;                                        \
+        *sx = (real_t)a + ((real_t)0.5 + q->jitter * (u - (real_t)0.5));                      \
+        *sy = (real_t)b + ((real_t)0.5 + q->jitter * (v - (real_t)0.5));                      \
+    }
+_TL_DEFINE_VOR_SITE(_tl_vor_site_h, uintv, realv, tl_hash_mixv, _TL_TO_REALV)
+#if TL_W > 1
+_TL_DEFINE_VOR_SITE(_tl_vor_site_h1, uint, real_t, tl_hash_mix1, _TL_TO_REAL1)
+#endif
 
 // Site of cell (cx + a, cy + b) relative to the point's cell origin, and its hash.
 static inline void _tl_vor_site(const _tl_vor_point *q, int a, int b, realv *sx, realv *sy,
@@ -178,42 +191,27 @@ static inline void _tl_vor_visit(const _tl_vor_point *q, _tl_vor_best *best, int
     _tl_vor_consider(q, best, a, b, sx, sy, h, metric, e);
 }
 
-#if TL_W > 1
-// The scalar twin of _tl_vor_term, for a cell every lane shares.
-static inline uint _tl_vor_term1(uint c, int a, coord_t period, uint prime)
-{
-    if (period > (coord_t)0) {
-        int per = (int)period;
-        int w = ((int)c + a) % per;
-        w = w < 0 ? w + per : w;
-        return (uint)w * prime;
-    }
-    return (c + (uint)a) * prime;
-}
-#endif
-
 // The 3x3 block (rings 0 and 1), fully unrolled, each axis' hash terms computed once.
 static inline void _tl_vor_block3(const _tl_vor_point *q, _tl_vor_best *best, int metric, real_t e)
 {
 #if TL_W > 1
     // Lanes in one cell (neighbouring pixels, where cells are wider than a vector): the 9
     // sites are every lane's, so they are hashed and placed once, in scalar code doing the
-    // vector code's operations (the same bits); only the distances are per lane.
+    // vector code's operations (the ...1 twins: the same bits); only the distances are per
+    // lane.
     if (tl_lanes_equal(q->cx) && tl_lanes_equal(q->cy)) {
-        uint sx1[3], sy1[3];
+        uint tx1[3], ty1[3];
         for (int k = 0; k < 3; ++k) {
-            sx1[k] = _tl_vor_term1(_TL_LANE0(q->cx), k - 1, q->period, TL_PX);
-            sy1[k] = _tl_vor_term1(_TL_LANE0(q->cy), k - 1, q->period, TL_PY);
+            tx1[k] = _tl_vor_term1(_TL_LANE0(q->cx), k - 1, q->period, TL_PX);
+            ty1[k] = _tl_vor_term1(_TL_LANE0(q->cy), k - 1, q->period, TL_PY);
         }
 #pragma unroll
         for (int b = -1; b <= 1; ++b) {
 #pragma unroll
             for (int a = -1; a <= 1; ++a) {
-                const uint h = tl_hash_mix1(sx1[a + 1] ^ sy1[b + 1] ^ q->s);
-                const real_t u = (real_t)(h & 0xFFFFu) * (real_t)0x1p-16;
-                const real_t v = (real_t)(h >> 16) * (real_t)0x1p-16;
-                const real_t sx = (real_t)a + ((real_t)0.5 + q->jitter * (u - (real_t)0.5));
-                const real_t sy = (real_t)b + ((real_t)0.5 + q->jitter * (v - (real_t)0.5));
+                real_t sx, sy;
+                uint h;
+                _tl_vor_site_h1(q, tx1[a + 1], ty1[b + 1], a, b, &sx, &sy, &h);
                 _tl_vor_consider(q, best, a, b, (realv)(sx), (realv)(sy), (uintv)(h), metric,
                                  e);
             }

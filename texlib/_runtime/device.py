@@ -184,19 +184,21 @@ def _pick_device() -> cl.Device:
         ]
         if not matches:
             raise no_device_error(f"TEXLIB_DEVICE={wanted!r} matches no device.")
-        # "pthread" matches every PoCL: the one that can compile for this CPU first
-        usable = [
-            m for m in matches if m.platform.name != _POCL_NAME or pocl_can_compile(m.version)
-        ]
-        return (usable or matches)[0]
+        return _first_usable(matches)  # "pthread" matches every PoCL
     pocl = [device(p, d) for p, d, pn, _ in listed if pn == _POCL_NAME]
-    for candidate in pocl:
-        if pocl_can_compile(candidate.version):
-            return candidate
     if pocl:
-        return pocl[0]  # its first build says why it fails (UNKNOWN_CPU_HINT)
+        return _first_usable(pocl)
     p, d, _, _ = listed[0]
     return device(p, d)
+
+
+def _first_usable(devices: list[cl.Device]) -> cl.Device:
+    """The first device that is not a PoCL unable to compile for this CPU, else the first one
+    (its first build then says why it fails: UNKNOWN_CPU_HINT)."""
+    for candidate in devices:
+        if candidate.platform.name != _POCL_NAME or pocl_can_compile(candidate.version):
+            return candidate
+    return devices[0]
 
 
 _lock = threading.Lock()
